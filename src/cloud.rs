@@ -1,0 +1,120 @@
+//! Input points: the [`PointSource`] trait over caller buffers, validation, and the centred f32
+//! copy every later stage works on.
+
+use crate::Error;
+use glam::Vec3;
+
+/// Read access to a caller's points. Implemented for `[[f32; 3]]` and `[[f64; 3]]`; the C ABI
+/// implements it for strided float and double buffers.
+pub trait PointSource: Sync {
+    /// Number of points.
+    fn len(&self) -> usize;
+    /// Whether there are no points.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Point `i` (`i < len()`), in double precision.
+    fn point(&self, i: usize) -> [f64; 3];
+}
+
+impl PointSource for [[f32; 3]] {
+    fn len(&self) -> usize {
+        <[[f32; 3]]>::len(self)
+    }
+    fn point(&self, i: usize) -> [f64; 3] {
+        let p = self[i];
+        [p[0] as f64, p[1] as f64, p[2] as f64]
+    }
+}
+
+impl PointSource for [[f64; 3]] {
+    fn len(&self) -> usize {
+        <[[f64; 3]]>::len(self)
+    }
+    fn point(&self, i: usize) -> [f64; 3] {
+        self[i]
+    }
+}
+
+impl<T: PointSource + ?Sized> PointSource for &T {
+    fn len(&self) -> usize {
+        (**self).len()
+    }
+    fn point(&self, i: usize) -> [f64; 3] {
+        (**self).point(i)
+    }
+}
+
+/// The cloud as the geometry sees it: f32 coordinates relative to the centre of the bounding
+/// box, so that a scan at UTM-like offsets (5e6 m) keeps sub-millimetre resolution.
+pub(crate) struct Cloud {
+    pub positions: Vec<Vec3>,
+}
+
+/// Checks every coordinate is finite, then centres the cloud in f64 and stores it in f32.
+pub(crate) fn load(source: &dyn PointSource) -> Result<Cloud, Error> {
+    use rayon::prelude::*;
+    let n = source.len();
+    let (lo, hi) = (0..n)
+        .into_par_iter()
+        .try_fold(
+            || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
+            |(mut lo, mut hi), i| {
+                let p = source.point(i);
+                for axis in 0..3 {
+                    if !p[axis].is_finite() {
+                        return Err((i, axis, p[axis]));
+                    }
+                    lo[axis] = lo[axis].min(p[axis]);
+                    hi[axis] = hi[axis].max(p[axis]);
+                }
+                Ok((lo, hi))
+            },
+        )
+        .try_reduce(
+            || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
+            |a, b| {
+                Ok((
+                    [a.0[0].min(b.0[0]), a.0[1].min(b.0[1]), a.0[2].min(b.0[2])],
+                    [a.1[0].max(b.1[0]), a.1[1].max(b.1[1]), a.1[2].max(b.1[2])],
+                ))
+            },
+        )
+        .map_err(|_| {
+            // Report the lowest bad index, whatever thread found one first.
+            let (index, axis, value) = first_non_finite(source);
+            Error::NonFinite { index, axis, value }
+        })?;
+    if n == 0 {
+        return Ok(Cloud {
+            positions: Vec::new(),
+        });
+    }
+    let centre = [
+        (lo[0] + hi[0]) * 0.5,
+        (lo[1] + hi[1]) * 0.5,
+        (lo[2] + hi[2]) * 0.5,
+    ];
+    let positions = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let p = source.point(i);
+            Vec3::new(
+                (p[0] - centre[0]) as f32,
+                (p[1] - centre[1]) as f32,
+                (p[2] - centre[2]) as f32,
+            )
+        })
+        .collect();
+    Ok(Cloud { positions })
+}
+
+fn first_non_finite(source: &dyn PointSource) -> (usize, usize, f64) {
+    for i in 0..source.len() {
+        let p = source.point(i);
+        if let Some(axis) = p.iter().position(|c| !c.is_finite()) {
+            return (i, axis, p[axis]);
+        }
+    }
+    (0, 0, f64::NAN) // not reached: called only after a non-finite coordinate was seen
+}

@@ -1,0 +1,124 @@
+//! Duplicate points: exact ones found by sorting coordinates, near ones (closer than a fraction of
+//! the local spacing) found from the neighbour lists. Every duplicate is mapped to the first
+//! occurrence in the caller's order, which carries the mesh; the others are reported as
+//! `PointStatus::Duplicate` and never meshed, so no zero-area triangle can appear between them.
+
+use crate::knn::{NONE, Neighbours};
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// Exact duplicates: returns, for every input point, the input index of its first occurrence
+/// (itself when it is the first).
+pub(crate) fn exact(positions: &[Vec3]) -> Vec<u32> {
+    // +0.0 folds -0.0 into 0.0, so the bit patterns compare like the values.
+    let bits = |p: Vec3| {
+        [
+            (p.x + 0.0).to_bits(),
+            (p.y + 0.0).to_bits(),
+            (p.z + 0.0).to_bits(),
+        ]
+    };
+    let mut idx: Vec<u32> = (0..positions.len() as u32).collect();
+    idx.par_sort_unstable_by_key(|&i| (bits(positions[i as usize]), i));
+    let mut first = vec![0u32; positions.len()];
+    let mut group = 0usize;
+    for w in 0..idx.len() {
+        if w == 0 || bits(positions[idx[w] as usize]) != bits(positions[idx[w - 1] as usize]) {
+            group = w;
+        }
+        first[idx[w] as usize] = idx[group];
+    }
+    first
+}
+
+/// The local spacing of a point, estimated from its k-NN radius r_k: on a surface sampled with
+/// spacing h, k points fill a disk of area k·h², so h ≈ r_k·√(π/k). Using the farthest neighbour
+/// keeps the estimate away from zero next to clusters of coincident points (the 21 copies of a
+/// pole in a latitude–longitude grid), which a nearest-neighbour distance would not.
+pub(crate) fn local_spacing(positions: &[Vec3], nbrs: &Neighbours, i: u32) -> f32 {
+    let row = nbrs.of(i);
+    let Some(&far) = row.last() else {
+        return 0.0;
+    };
+    let rk = positions[far as usize].distance(positions[i as usize]);
+    rk * (std::f32::consts::PI / row.len() as f32).sqrt()
+}
+
+/// Near duplicates among distinct points (internal indices): returns for each point the internal
+/// index of the point it merges into, or `NONE`. Groups are joined transitively; the member with
+/// the smallest caller index (`caller[i]`) represents the group.
+pub(crate) fn near(
+    positions: &[Vec3],
+    nbrs: &Neighbours,
+    caller: &[u32],
+    tolerance: f32,
+) -> Vec<u32> {
+    let n = positions.len();
+    let mut merged = vec![NONE; n];
+    if tolerance <= 0.0 {
+        return merged;
+    }
+    let spacing: Vec<f32> = (0..n as u32)
+        .into_par_iter()
+        .map(|i| local_spacing(positions, nbrs, i))
+        .collect();
+    let pairs: Vec<(u32, u32)> = (0..n as u32)
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let p = positions[i as usize];
+            let spacing = &spacing;
+            nbrs.of(i).iter().filter_map(move |&j| {
+                let tol = tolerance * spacing[i as usize].min(spacing[j as usize]);
+                (i < j && p.distance(positions[j as usize]) <= tol).then_some((i, j))
+            })
+        })
+        .collect();
+    if pairs.is_empty() {
+        return merged;
+    }
+    // Union-find whose root is always the member first in the caller's order.
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn root(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            let up = parent[parent[x as usize] as usize];
+            parent[x as usize] = up;
+            x = up;
+        }
+        x
+    }
+    for &(a, b) in &pairs {
+        let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+        if ra != rb {
+            let (keep, drop) = if caller[ra as usize] < caller[rb as usize] {
+                (ra, rb)
+            } else {
+                (rb, ra)
+            };
+            parent[drop as usize] = keep;
+        }
+    }
+    for i in 0..n as u32 {
+        let r = root(&mut parent, i);
+        if r != i {
+            merged[i as usize] = r;
+        }
+    }
+    merged
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_duplicates_map_to_their_first_occurrence() {
+        let p = vec![
+            Vec3::new(0., 0., 0.),
+            Vec3::new(1., 0., 0.),
+            Vec3::new(-0., 0., 0.),
+            Vec3::new(1., 0., 0.),
+            Vec3::new(2., 0., 0.),
+        ];
+        assert_eq!(exact(&p), vec![0, 1, 0, 1, 4]);
+    }
+}

@@ -1,0 +1,488 @@
+//! Growing the mesh: the builder that checks and adds patches, and the front expansion loop.
+//!
+//! Edges are expanded in first-in first-out order, so the front moves out from its seed as a
+//! ring and meets itself late. A front edge is named by its start vertex (a vertex has one
+//! outgoing front edge, see `mesh`), so the queue holds vertices and never goes stale in a
+//! harmful way: popping u expands whatever u→next[u] is then. An edge with no valid candidate
+//! stays on the front; it is queued again only when a new triangle touches one of its ends, so
+//! every queue entry is paid for by a triangle and the loop is O(k·n).
+
+use crate::Error;
+use crate::geometry::{min_max_angle, triangles_intersect};
+use crate::knn::Neighbours;
+use crate::mesh::{Mesh, NONE, PatchEffect};
+use crate::progress::{Reporter, Stage};
+use crate::rules::Rules;
+use glam::Vec3;
+use std::collections::VecDeque;
+
+/// Largest angle allowed in the second triangle of a gluing patch (the ear that keeps the
+/// glued vertex manifold): it is not chosen by the rules, so it gets this shape bound instead.
+const MAX_EAR_ANGLE_DEG: f32 = 150.0;
+/// Free angle (degrees) under which a front vertex is closed by its ear first.
+pub(crate) const EAR_ANGLE_DEG: f32 = 80.0;
+/// The same in the relaxed pass, which closes the notches the strict pass left.
+pub(crate) const RELAXED_EAR_ANGLE_DEG: f32 = 130.0;
+/// Fold allowed between an ear and its two neighbours.
+const MAX_EAR_FOLD_DEG: f32 = 90.0;
+/// How many of the best-scored candidates of an edge are tried against topology and the
+/// intersection guard before the edge is given up.
+const MAX_TRIES_PER_EDGE: usize = 8;
+
+/// Limits a patch must meet beyond topology.
+#[derive(Clone, Copy)]
+pub(crate) struct PatchLimits {
+    /// Minimum cosine between a new triangle's normal and each neighbour across a shared edge.
+    pub cos_fold: f32,
+    /// Largest angle allowed in the triangles after the first (radians).
+    pub max_secondary_angle: f32,
+}
+
+/// Counters of what the growth did and why edges were refused (for tuning and `--stats`).
+#[derive(Debug, Default, Clone, Copy)]
+pub(crate) struct GrowthStats {
+    pub expansions: usize,
+    pub dead_edges: usize,
+    pub no_candidate: usize,
+    pub refused_topology: usize,
+    pub refused_fold: usize,
+    pub refused_intersection: usize,
+    pub refused_covering: usize,
+}
+
+pub(crate) struct Builder<'a> {
+    pub stats: GrowthStats,
+    /// Free angle under which a front vertex is closed by its ear before anything else.
+    pub ear_angle: f32,
+    pub pos: &'a [Vec3],
+    pub nbrs: &'a Neighbours,
+    /// False for points merged into another: never meshed.
+    pub alive: &'a [bool],
+    pub rules: Rules,
+    pub mesh: Mesh,
+    vstamp: Vec<u32>,
+    tstamp: Vec<u32>,
+    stamp: u32,
+    queue: VecDeque<u32>,
+    queued: Vec<bool>,
+    scratch: Vec<(f32, u32, Vec3)>,
+    near: Vec<u32>,
+}
+
+impl<'a> Builder<'a> {
+    pub(crate) fn new(
+        pos: &'a [Vec3],
+        nbrs: &'a Neighbours,
+        alive: &'a [bool],
+        rules: Rules,
+    ) -> Self {
+        let n = pos.len();
+        Builder {
+            stats: GrowthStats::default(),
+            ear_angle: EAR_ANGLE_DEG.to_radians(),
+            pos,
+            nbrs,
+            alive,
+            rules,
+            mesh: Mesh::new(n),
+            vstamp: vec![0; n],
+            tstamp: Vec::new(),
+            stamp: 0,
+            queue: VecDeque::new(),
+            queued: vec![false; n],
+            scratch: Vec::new(),
+            near: Vec::new(),
+        }
+    }
+
+    fn next_stamp(&mut self) -> u32 {
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.vstamp.fill(0);
+            self.tstamp.fill(0);
+            self.stamp = 1;
+        }
+        self.stamp
+    }
+
+    /// Whether a patch is valid: topology, fold angles, shape of the secondary triangles, and no
+    /// intersection with the triangles near it.
+    pub(crate) fn patch_is_valid(&mut self, patch: &[[u32; 3]], limits: PatchLimits) -> bool {
+        let Some(effect) = self.mesh.check_patch(patch) else {
+            self.stats.refused_topology += 1;
+            return false;
+        };
+        if !self.patch_geometry_ok(patch, &effect, limits) {
+            self.stats.refused_fold += 1;
+            return false;
+        }
+        if patch.iter().any(|t| self.covers_a_point(*t)) {
+            self.stats.refused_covering += 1;
+            return false;
+        }
+        if self.patch_intersects(patch) {
+            self.stats.refused_intersection += 1;
+            return false;
+        }
+        true
+    }
+
+    fn patch_geometry_ok(
+        &self,
+        patch: &[[u32; 3]],
+        effect: &PatchEffect,
+        limits: PatchLimits,
+    ) -> bool {
+        let normals: Vec<Vec3> = patch
+            .iter()
+            .map(|t| {
+                let p = t.map(|v| self.pos[v as usize]);
+                crate::geometry::triangle_normal(p[0], p[1], p[2])
+            })
+            .collect();
+        if normals.contains(&Vec3::ZERO) {
+            return false;
+        }
+        for (i, t) in patch.iter().enumerate().skip(1) {
+            let p = t.map(|v| self.pos[v as usize]);
+            if min_max_angle(p[0], p[1], p[2]).1 > limits.max_secondary_angle {
+                return false;
+            }
+            let _ = i;
+        }
+        if !patch.iter().all(|t| self.corners_fit_sectors(t)) {
+            return false;
+        }
+        let folds_ok = effect.consumed.iter().all(|&(_, _, pi, old)| {
+            normals[pi].dot(self.mesh.normals[old as usize]) >= limits.cos_fold
+        });
+        folds_ok
+            && effect
+                .internal
+                .iter()
+                .all(|&(a, b)| normals[a].dot(normals[b]) >= limits.cos_fold)
+    }
+
+    /// The mean normal of the triangles at `p`.
+    fn vertex_normal(&self, p: u32) -> Vec3 {
+        let m = &self.mesh;
+        m.triangles_at(p)
+            .fold(Vec3::ZERO, |s, tri| s + m.normals[tri as usize])
+            .normalize_or_zero()
+    }
+
+    /// The free angle at front vertex `p`: from its outgoing front edge counter-clockwise to its
+    /// incoming one, around its mean normal (2π minus the angle its fan covers, on a flat fan).
+    fn free_angle(&self, p: u32) -> f32 {
+        let axis = self.vertex_normal(p);
+        let at = self.pos[p as usize];
+        let (next, prev) = (self.mesh.next[p as usize], self.mesh.prev[p as usize]);
+        crate::geometry::ccw_angle(
+            self.pos[next as usize] - at,
+            self.pos[prev as usize] - at,
+            axis,
+        )
+    }
+
+    /// Whether each corner of `t` at a front vertex lies inside that vertex's free sector: the
+    /// angle, around the vertex's mean normal, that runs counter-clockwise from its outgoing
+    /// front edge to its incoming one. A corner outside it would fold over the vertex's fan;
+    /// such a triangle need not intersect anything (it can lie under the fan, as a chord of a
+    /// curved surface), so the intersection test alone does not catch it.
+    fn corners_fit_sectors(&self, t: &[u32; 3]) -> bool {
+        const SLACK: f32 = 1e-4;
+        for i in 0..3 {
+            let p = t[i];
+            if !self.mesh.on_front(p) {
+                continue;
+            }
+            let (q, r) = (t[(i + 1) % 3], t[(i + 2) % 3]);
+            let m = &self.mesh;
+            let (next, prev) = (m.next[p as usize], m.prev[p as usize]);
+            let axis = self.vertex_normal(p);
+            if axis == Vec3::ZERO {
+                return false;
+            }
+            let at = self.pos[p as usize];
+            let dir = |x: u32| self.pos[x as usize] - at;
+            let start = dir(next);
+            let end = crate::geometry::ccw_angle(start, dir(prev), axis);
+            let a = if q == next {
+                0.0
+            } else {
+                crate::geometry::ccw_angle(start, dir(q), axis)
+            };
+            let b = if r == prev {
+                end
+            } else {
+                crate::geometry::ccw_angle(start, dir(r), axis)
+            };
+            if (q != next && a <= SLACK) || a >= b || b > end + SLACK {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Tests the patch against mesh triangles incident to the mesh vertices among the
+    /// neighbourhoods of its vertices.
+    fn patch_intersects(&mut self, patch: &[[u32; 3]]) -> bool {
+        let stamp = self.next_stamp();
+        if self.tstamp.len() < self.mesh.tris.len() {
+            self.tstamp.resize(self.mesh.tris.len(), 0);
+        }
+        self.near.clear();
+        // Bounding sphere of the patch.
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for t in patch {
+            for &v in t {
+                lo = lo.min(self.pos[v as usize]);
+                hi = hi.max(self.pos[v as usize]);
+            }
+        }
+        let centre = (lo + hi) * 0.5;
+        let radius = (hi - lo).length() * 0.5;
+        for t in patch {
+            for &v in t {
+                let row = self.nbrs.of(v);
+                for &w in std::iter::once(&v).chain(row.iter()) {
+                    if self.vstamp[w as usize] == stamp || !self.mesh.in_mesh(w) {
+                        continue;
+                    }
+                    self.vstamp[w as usize] = stamp;
+                    for tri in self.mesh.triangles_at(w) {
+                        if self.tstamp[tri as usize] != stamp {
+                            self.tstamp[tri as usize] = stamp;
+                            self.near.push(tri);
+                        }
+                    }
+                }
+            }
+        }
+        for &tri in &self.near {
+            let other = self.mesh.tris[tri as usize];
+            let q = other.map(|v| self.pos[v as usize]);
+            let qc = (q[0] + q[1] + q[2]) / 3.0;
+            let qr = q.iter().map(|p| p.distance(qc)).fold(0.0f32, f32::max);
+            if qc.distance(centre) > radius + qr + 1e-6 * (radius + qr) {
+                continue;
+            }
+            for t in patch {
+                let shared = crate::geometry::shared_corners(t, &other);
+                let p = t.map(|v| self.pos[v as usize]);
+                if triangles_intersect(p, q, &shared) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// Adds a valid patch and queues the front edges around it.
+    pub(crate) fn add_patch(&mut self, patch: &[[u32; 3]]) {
+        self.mesh.apply_patch(patch, self.pos);
+        for t in patch {
+            for &x in t {
+                if self.mesh.on_front(x) {
+                    self.enqueue(x);
+                    let p = self.mesh.prev[x as usize];
+                    if p != NONE {
+                        self.enqueue(p);
+                    }
+                }
+            }
+        }
+    }
+
+    fn enqueue(&mut self, u: u32) {
+        if !self.queued[u as usize] {
+            self.queued[u as usize] = true;
+            self.queue.push_back(u);
+        }
+    }
+
+    fn growth_limits(&self) -> PatchLimits {
+        PatchLimits {
+            cos_fold: self.rules.cos_max_normal,
+            max_secondary_angle: MAX_EAR_ANGLE_DEG.to_radians(),
+        }
+    }
+
+    /// Expands front edges until none can be expanded.
+    pub(crate) fn grow(
+        &mut self,
+        reporter: &mut Reporter,
+        meshed_before: usize,
+        total: usize,
+    ) -> Result<(), Error> {
+        let mut pops = 0usize;
+        while let Some(u) = self.queue.pop_front() {
+            self.queued[u as usize] = false;
+            if self.mesh.on_front(u) {
+                self.expand(u);
+            }
+            pops += 1;
+            if pops % 256 == 0 {
+                let frac = (meshed_before + self.mesh.tris.len() / 2) as f32 / total.max(1) as f32;
+                reporter.tick(Stage::Growth, frac.min(0.99))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Tries to expand the front edge u→next[u]; returns whether a patch was added.
+    fn expand(&mut self, u: u32) -> bool {
+        if self.close_ear_at_ends(u) {
+            self.stats.expansions += 1;
+            return true;
+        }
+        let m = &self.mesh;
+        let v = m.next[u as usize];
+        let w = m.front_apex(u);
+        let n_old = m.normals[m.front_tri[u as usize] as usize];
+        let (pu, pv) = (self.pos[u as usize], self.pos[v as usize]);
+        let stamp = self.next_stamp();
+        let mut cands = std::mem::take(&mut self.scratch);
+        cands.clear();
+        for &c in self.nbrs.of(u).iter().chain(self.nbrs.of(v).iter()) {
+            if c == u || c == v || c == w || self.vstamp[c as usize] == stamp {
+                continue;
+            }
+            self.vstamp[c as usize] = stamp;
+            if !self.alive[c as usize] || self.mesh.is_interior(c) {
+                continue;
+            }
+            if let Some(s) = self.rules.evaluate(pu, pv, self.pos[c as usize], n_old) {
+                cands.push((s.score, c, s.normal));
+            }
+        }
+        cands.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let limits = self.growth_limits();
+        let mut added = false;
+        for &(_, c, normal) in cands.iter().take(MAX_TRIES_PER_EDGE) {
+            let _ = normal;
+            if let Some(patch) = self.patch_for(u, v, c, limits) {
+                self.add_patch(&patch);
+                added = true;
+                break;
+            }
+        }
+        if cands.is_empty() {
+            self.stats.no_candidate += 1;
+        }
+        if added {
+            self.stats.expansions += 1;
+        } else {
+            self.stats.dead_edges += 1;
+        }
+        self.scratch = cands;
+        added
+    }
+
+    /// Whether the triangle (u, v, c) would lie over a point of the neighbourhood that is not
+    /// yet interior: such a point (too close to the edge for rule 2, say) could never be reached
+    /// again once covered, so the edge waits for another move instead.
+    fn covers_a_point(&self, t: [u32; 3]) -> bool {
+        let [u, v, c] = t;
+        let [a, b, d] = t.map(|i| self.pos[i as usize]);
+        let normal = crate::geometry::triangle_normal(a, b, d);
+        let scale = (b - a).length().max((d - a).length()).max((d - b).length());
+        let near = 0.5 * scale;
+        let inside = |x: Vec3| {
+            let off = (x - a).dot(normal);
+            if off.abs() > near {
+                return false;
+            }
+            let q = x - normal * off;
+            let e = |p: Vec3, r: Vec3| (r - p).cross(q - p).dot(normal);
+            let m = 1e-4 * scale * scale;
+            e(a, b) > m && e(b, d) > m && e(d, a) > m
+        };
+        self.nbrs
+            .of(u)
+            .iter()
+            .chain(self.nbrs.of(v).iter())
+            .chain(self.nbrs.of(c).iter())
+            .any(|&x| {
+                x != u
+                    && x != v
+                    && x != c
+                    && self.alive[x as usize]
+                    && !self.mesh.is_interior(x)
+                    && inside(self.pos[x as usize])
+            })
+    }
+
+    /// Ear filling first: when the front turns sharply at an end of the edge u→v (free angle
+    /// under `ear_angle`), the triangle joining the two front edges there is the only one that
+    /// does not leave a needle-shaped notch, so it is taken whatever the distance rules say
+    /// (folds, sectors and intersections still checked).
+    fn close_ear_at_ends(&mut self, u: u32) -> bool {
+        let m = &self.mesh;
+        let v = m.next[u as usize];
+        let (a, w) = (m.prev[u as usize], m.next[v as usize]);
+        let mut ears: Vec<(f32, [u32; 3])> = Vec::with_capacity(2);
+        if w != u && w != NONE {
+            ears.push((self.free_angle(v), [u, v, w]));
+        }
+        if a != v && a != NONE && a != w {
+            ears.push((self.free_angle(u), [a, u, v]));
+        }
+        ears.retain(|e| e.0 < self.ear_angle);
+        ears.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+        // An ear is forced by the front's shape, not chosen among candidates: it may bend up to
+        // a right angle against its two neighbours (a thin tube has few points around).
+        let limits = PatchLimits {
+            cos_fold: self
+                .rules
+                .cos_max_normal
+                .min(MAX_EAR_FOLD_DEG.to_radians().cos()),
+            ..self.growth_limits()
+        };
+        for (_, ear) in ears {
+            if self.patch_is_valid(&[ear], limits) {
+                self.add_patch(&[ear]);
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The patch that attaches candidate c to the front edge u→v, if one is valid.
+    fn patch_for(&mut self, u: u32, v: u32, c: u32, limits: PatchLimits) -> Option<Vec<[u32; 3]>> {
+        let first = [u, v, c];
+        let m = &self.mesh;
+        let adjacent = !m.in_mesh(c) || m.next[v as usize] == c || m.prev[u as usize] == c;
+        if adjacent {
+            return self.patch_is_valid(&[first], limits).then(|| vec![first]);
+        }
+        // Gluing: c is on the front elsewhere. Alone, the triangle would pinch c; with the ear
+        // on one side of c it does not. Try both sides, the better-shaped ear first.
+        let (x, y) = (m.prev[c as usize], m.next[c as usize]);
+        let mut options = [[x, c, v], [u, c, y]];
+        let quality = |t: &[u32; 3]| {
+            let p = t.map(|i| self.pos[i as usize]);
+            min_max_angle(p[0], p[1], p[2]).0
+        };
+        if quality(&options[1]) > quality(&options[0]) {
+            options.swap(0, 1);
+        }
+        for ear in options {
+            let patch = [first, ear];
+            if self.patch_is_valid(&patch, limits) {
+                return Some(patch.to_vec());
+            }
+        }
+        None
+    }
+
+    /// Queues every front edge (after seeding or before a final sweep).
+    pub(crate) fn enqueue_all_front(&mut self) {
+        for u in 0..self.pos.len() as u32 {
+            if self.mesh.on_front(u) {
+                self.enqueue(u);
+            }
+        }
+    }
+}

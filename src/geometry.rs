@@ -1,0 +1,453 @@
+//! Small geometric predicates the rules and the intersection guard are built from.
+//!
+//! Positions are f32 (centred, see `cloud`); the predicates that decide intersections promote to
+//! f64 so that triangles a few ulps apart are still told apart, and every "touching" case is
+//! answered as intersecting: the guard must be conservative, a refused candidate costs a little
+//! quality while an accepted overlap breaks the mesh.
+
+use glam::{DVec3, Vec3};
+
+/// Unit normal of triangle (a, b, c) by the right-hand rule; zero for a degenerate triangle.
+pub(crate) fn triangle_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    (b - a).cross(c - a).normalize_or_zero()
+}
+
+/// Angle at vertex `at` of the triangle (at, p, q), in radians.
+pub(crate) fn angle_at(at: Vec3, p: Vec3, q: Vec3) -> f32 {
+    let (u, v) = (p - at, q - at);
+    let denom = (u.length_squared() * v.length_squared()).sqrt();
+    if denom <= 0.0 {
+        return 0.0;
+    }
+    (u.dot(v) / denom).clamp(-1.0, 1.0).acos()
+}
+
+/// The smallest and the largest angle of triangle (a, b, c), in radians.
+pub(crate) fn min_max_angle(a: Vec3, b: Vec3, c: Vec3) -> (f32, f32) {
+    let x = angle_at(a, b, c);
+    let y = angle_at(b, c, a);
+    let z = std::f32::consts::PI - x - y;
+    (x.min(y).min(z), x.max(y).max(z))
+}
+
+/// Counter-clockwise angle in [0, 2π) from `from` to `to` around `axis`, both projected onto
+/// the plane normal to `axis`.
+pub(crate) fn ccw_angle(from: Vec3, to: Vec3, axis: Vec3) -> f32 {
+    let a = from - axis * axis.dot(from);
+    let b = to - axis * axis.dot(to);
+    let ang = a.cross(b).dot(axis).atan2(a.dot(b));
+    if ang < 0.0 {
+        ang + std::f32::consts::TAU
+    } else {
+        ang
+    }
+}
+
+fn d(v: Vec3) -> DVec3 {
+    v.as_dvec3()
+}
+
+/// The corners two triangles share, as (corner in `a`, corner in `b`) pairs, by vertex index.
+pub(crate) fn shared_corners(a: &[u32; 3], b: &[u32; 3]) -> Vec<(usize, usize)> {
+    let mut shared = Vec::with_capacity(3);
+    for (i, x) in a.iter().enumerate() {
+        if let Some(j) = b.iter().position(|y| y == x) {
+            shared.push((i, j));
+        }
+    }
+    shared
+}
+
+/// Relative tolerance of the f64 predicates, against the squared scale of the triangles.
+const EPS: f64 = 1e-10;
+
+/// Whether triangles `a` and `b` intersect other than in the vertices (given by index) they
+/// share. `shared` lists pairs (i, j) with `a[i] == b[j]` as mesh vertices.
+pub(crate) fn triangles_intersect(a: [Vec3; 3], b: [Vec3; 3], shared: &[(usize, usize)]) -> bool {
+    let a = [d(a[0]), d(a[1]), d(a[2])];
+    let b = [d(b[0]), d(b[1]), d(b[2])];
+    match shared.len() {
+        0 => disjoint_triangles_intersect(a, b),
+        1 => vertex_sharing_triangles_overlap(a, b, shared[0]),
+        2 => edge_sharing_triangles_fold(a, b, shared),
+        _ => true, // the same three vertices: a duplicate face
+    }
+}
+
+fn scale2(a: &[DVec3; 3], b: &[DVec3; 3]) -> f64 {
+    let mut m = 0.0f64;
+    for p in a.iter().chain(b.iter()) {
+        for q in a.iter() {
+            m = m.max((*p - *q).length_squared());
+        }
+    }
+    m.max(f64::MIN_POSITIVE)
+}
+
+/// Signed distances (times |n|) of the points of `t` to the plane of `p`.
+fn plane_side(p: &[DVec3; 3], t: &[DVec3; 3]) -> (DVec3, [f64; 3]) {
+    let n = (p[1] - p[0]).cross(p[2] - p[0]);
+    (
+        n,
+        [n.dot(t[0] - p[0]), n.dot(t[1] - p[0]), n.dot(t[2] - p[0])],
+    )
+}
+
+fn same_strict_side(s: [f64; 3], tol: f64) -> bool {
+    (s[0] > tol && s[1] > tol && s[2] > tol) || (s[0] < -tol && s[1] < -tol && s[2] < -tol)
+}
+
+/// Möller's interval test, with a 2D fallback for (near-)coplanar pairs.
+fn disjoint_triangles_intersect(a: [DVec3; 3], b: [DVec3; 3]) -> bool {
+    let s2 = scale2(&a, &b);
+    let (nb, da) = plane_side(&b, &a);
+    let tol_b = EPS * s2 * nb.length().max(f64::MIN_POSITIVE);
+    if same_strict_side(da, tol_b) {
+        return false;
+    }
+    let (na, db) = plane_side(&a, &b);
+    let tol_a = EPS * s2 * na.length().max(f64::MIN_POSITIVE);
+    if same_strict_side(db, tol_a) {
+        return false;
+    }
+    let coplanar = da.iter().all(|x| x.abs() <= tol_b) || db.iter().all(|x| x.abs() <= tol_a);
+    if coplanar {
+        return coplanar_triangles_intersect(a, b, na);
+    }
+    let dir = na.cross(nb);
+    let ia = interval_on_line(&a, da, dir);
+    let ib = interval_on_line(&b, db, dir);
+    match (ia, ib) {
+        (Some((a0, a1)), Some((b0, b1))) => {
+            let tol = EPS.sqrt() * s2.sqrt() * dir.length();
+            a0 <= b1 + tol && b0 <= a1 + tol
+        }
+        _ => false,
+    }
+}
+
+/// The interval of the line `dir` covered by triangle `t`, whose vertices have signed distances
+/// `s` to the other plane.
+fn interval_on_line(t: &[DVec3; 3], s: [f64; 3], dir: DVec3) -> Option<(f64, f64)> {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    let mut any = false;
+    for i in 0..3 {
+        let j = (i + 1) % 3;
+        let (si, sj) = (s[i], s[j]);
+        if si == 0.0 {
+            let x = dir.dot(t[i]);
+            lo = lo.min(x);
+            hi = hi.max(x);
+            any = true;
+        }
+        if (si < 0.0 && sj > 0.0) || (si > 0.0 && sj < 0.0) {
+            let p = t[i] + (t[j] - t[i]) * (si / (si - sj));
+            let x = dir.dot(p);
+            lo = lo.min(x);
+            hi = hi.max(x);
+            any = true;
+        }
+    }
+    any.then_some((lo, hi))
+}
+
+/// Drops the axis where the normal is largest, so the 2D shapes keep their area.
+fn project(n: DVec3) -> impl Fn(DVec3) -> (f64, f64) {
+    let a = n.abs();
+    move |p: DVec3| {
+        if a.x >= a.y && a.x >= a.z {
+            (p.y, p.z)
+        } else if a.y >= a.z {
+            (p.z, p.x)
+        } else {
+            (p.x, p.y)
+        }
+    }
+}
+
+fn orient2(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {
+    (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)
+}
+
+fn segments_cross_2d(p: (f64, f64), q: (f64, f64), r: (f64, f64), s: (f64, f64), tol: f64) -> bool {
+    let d1 = orient2(p, q, r);
+    let d2 = orient2(p, q, s);
+    let d3 = orient2(r, s, p);
+    let d4 = orient2(r, s, q);
+    ((d1 > tol && d2 < -tol) || (d1 < -tol && d2 > tol))
+        && ((d3 > tol && d4 < -tol) || (d3 < -tol && d4 > tol))
+}
+
+fn inside_2d(p: (f64, f64), t: [(f64, f64); 3], tol: f64) -> bool {
+    let o = orient2(t[0], t[1], t[2]);
+    let sgn = if o >= 0.0 { 1.0 } else { -1.0 };
+    (0..3).all(|i| sgn * orient2(t[i], t[(i + 1) % 3], p) > -tol)
+}
+
+fn coplanar_triangles_intersect(a: [DVec3; 3], b: [DVec3; 3], n: DVec3) -> bool {
+    let pr = project(n);
+    let a2 = [pr(a[0]), pr(a[1]), pr(a[2])];
+    let b2 = [pr(b[0]), pr(b[1]), pr(b[2])];
+    let tol = EPS * scale2(&a, &b);
+    for i in 0..3 {
+        for j in 0..3 {
+            if segments_cross_2d(a2[i], a2[(i + 1) % 3], b2[j], b2[(j + 1) % 3], -tol) {
+                return true;
+            }
+        }
+    }
+    a2.iter().any(|&p| inside_2d(p, b2, tol)) || b2.iter().any(|&p| inside_2d(p, a2, tol))
+}
+
+/// Triangles meeting in one vertex overlap when, along the line where their planes meet, the
+/// pieces of both that leave the shared vertex point the same way (or, coplanar, when their
+/// corners at the shared vertex overlap).
+fn vertex_sharing_triangles_overlap(
+    a: [DVec3; 3],
+    b: [DVec3; 3],
+    (ia, ib): (usize, usize),
+) -> bool {
+    let s = a[ia];
+    let a1 = a[(ia + 1) % 3];
+    let a2 = a[(ia + 2) % 3];
+    let b1 = b[(ib + 1) % 3];
+    let b2 = b[(ib + 2) % 3];
+    let s2 = scale2(&a, &b);
+    let na = (a1 - s).cross(a2 - s);
+    let nb = (b1 - s).cross(b2 - s);
+    let tol_a = EPS * s2 * na.length().max(f64::MIN_POSITIVE);
+    let tol_b = EPS * s2 * nb.length().max(f64::MIN_POSITIVE);
+    let (da1, da2) = (nb.dot(a1 - s), nb.dot(a2 - s));
+    let (db1, db2) = (na.dot(b1 - s), na.dot(b2 - s));
+    let a_flat = da1.abs() <= tol_b && da2.abs() <= tol_b;
+    let b_flat = db1.abs() <= tol_a && db2.abs() <= tol_a;
+    if a_flat || b_flat {
+        return coplanar_corners_overlap(s, [a1, a2], [b1, b2], na);
+    }
+    // The piece of A in B's plane: from s to where a1-a2 crosses it (if it does).
+    let piece = |p1: DVec3, p2: DVec3, d1: f64, d2: f64, tol: f64| -> Option<DVec3> {
+        if (d1 > tol && d2 > tol) || (d1 < -tol && d2 < -tol) {
+            return None;
+        }
+        if d1.abs() <= tol {
+            return Some(p1);
+        }
+        if d2.abs() <= tol {
+            return Some(p2);
+        }
+        Some(p1 + (p2 - p1) * (d1 / (d1 - d2)))
+    };
+    let (Some(pa), Some(pb)) = (
+        piece(a1, a2, da1, da2, tol_b),
+        piece(b1, b2, db1, db2, tol_a),
+    ) else {
+        return false;
+    };
+    let (va, vb) = (pa - s, pb - s);
+    va.dot(vb) > EPS * s2
+}
+
+fn coplanar_corners_overlap(s: DVec3, a: [DVec3; 2], b: [DVec3; 2], n: DVec3) -> bool {
+    let pr = project(n);
+    let (s2, a1, a2, b1, b2) = (pr(s), pr(a[0]), pr(a[1]), pr(b[0]), pr(b[1]));
+    let tol = 1e-12;
+    // Strictly inside the corner (s; p, q), orientation-independent.
+    let in_corner = |x: (f64, f64), p: (f64, f64), q: (f64, f64)| -> bool {
+        let o = orient2(s2, p, q);
+        let sgn = if o >= 0.0 { 1.0 } else { -1.0 };
+        sgn * orient2(s2, p, x) > tol && sgn * orient2(s2, x, q) > tol
+    };
+    let dir = |x: (f64, f64)| {
+        let v = (x.0 - s2.0, x.1 - s2.1);
+        let l = (v.0 * v.0 + v.1 * v.1).sqrt().max(f64::MIN_POSITIVE);
+        (v.0 / l, v.1 / l)
+    };
+    let same_ray = |p: (f64, f64), q: (f64, f64)| {
+        let (u, v) = (dir(p), dir(q));
+        u.0 * v.0 + u.1 * v.1 > 1.0 - 1e-12
+    };
+    in_corner(b1, a1, a2)
+        || in_corner(b2, a1, a2)
+        || in_corner(a1, b1, b2)
+        || in_corner(a2, b1, b2)
+        || (same_ray(a1, b1) && same_ray(a2, b2))
+        || (same_ray(a1, b2) && same_ray(a2, b1))
+    // A ray of one inside the other's corner from the same side also shows as a shared ray
+    // plus an inner ray; the cases above catch it.
+}
+
+/// Triangles sharing an edge intersect only when they fold onto each other: (near-)coplanar with
+/// their third vertices on the same side of the edge.
+fn edge_sharing_triangles_fold(a: [DVec3; 3], b: [DVec3; 3], shared: &[(usize, usize)]) -> bool {
+    let (i0, j0) = shared[0];
+    let (i1, _) = shared[1];
+    let ia = 3 - i0 - i1;
+    let jb = 3 - j0 - shared[1].1;
+    let (s, t) = (a[i0], a[i1]);
+    let (pa, pb) = (a[ia], b[jb]);
+    let e = t - s;
+    let na = e.cross(pa - s);
+    let nb = e.cross(pb - s);
+    // Same side and nearly parallel: the dihedral angle is under ~0.5 degrees.
+    let cos = na.dot(nb) / (na.length() * nb.length()).max(f64::MIN_POSITIVE);
+    cos > 0.99996
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f32, y: f32, z: f32) -> Vec3 {
+        Vec3::new(x, y, z)
+    }
+
+    #[test]
+    fn crossing_triangles_intersect_and_separated_ones_do_not() {
+        let a = [v(0., 0., 0.), v(2., 0., 0.), v(0., 2., 0.)];
+        let b = [v(0.5, 0.5, -1.), v(0.5, 0.5, 1.), v(1.5, 1.5, 0.3)];
+        assert!(triangles_intersect(a, b, &[]));
+        let c = [v(0., 0., 1.), v(2., 0., 1.), v(0., 2., 1.)];
+        assert!(!triangles_intersect(a, c, &[]));
+    }
+
+    #[test]
+    fn coplanar_overlap_is_found() {
+        let a = [v(0., 0., 0.), v(2., 0., 0.), v(0., 2., 0.)];
+        let b = [v(0.2, 0.2, 0.), v(1., 0.2, 0.), v(0.2, 1., 0.)];
+        assert!(triangles_intersect(a, b, &[]));
+        let far = [v(5., 5., 0.), v(6., 5., 0.), v(5., 6., 0.)];
+        assert!(!triangles_intersect(a, far, &[]));
+    }
+
+    #[test]
+    fn fan_neighbours_sharing_a_vertex_do_not_intersect() {
+        let s = v(0., 0., 0.);
+        let a = [s, v(1., 0., 0.), v(0., 1., 0.)];
+        let b = [s, v(0., 1., 0.1), v(-1., 0., 0.)];
+        assert!(!triangles_intersect(a, b, &[(0, 0)]));
+        // A triangle through the shared vertex that cuts into the other one.
+        let c = [s, v(0.5, 0.5, 1.0), v(0.5, 0.5, -1.0)];
+        assert!(triangles_intersect(a, c, &[(0, 0)]));
+        // Coplanar overlapping corners.
+        let d = [s, v(1., 1., 0.), v(1., 0.2, 0.)];
+        assert!(triangles_intersect(a, d, &[(0, 0)]));
+    }
+
+    #[test]
+    fn edge_neighbours_fold_only_when_flat_on_the_same_side() {
+        let a = [v(0., 0., 0.), v(1., 0., 0.), v(0.5, 1., 0.)];
+        let opposite = [v(1., 0., 0.), v(0., 0., 0.), v(0.5, -1., 0.)];
+        assert!(!triangles_intersect(a, opposite, &[(0, 1), (1, 0)]));
+        let folded = [v(1., 0., 0.), v(0., 0., 0.), v(0.3, 0.8, 0.)];
+        assert!(triangles_intersect(a, folded, &[(0, 1), (1, 0)]));
+    }
+
+    #[test]
+    fn angles_of_a_right_triangle() {
+        let (lo, hi) = min_max_angle(v(0., 0., 0.), v(1., 0., 0.), v(0., 1., 0.));
+        assert!((lo - std::f32::consts::FRAC_PI_4).abs() < 1e-5);
+        assert!((hi - std::f32::consts::FRAC_PI_2).abs() < 1e-5);
+    }
+}
+
+#[cfg(test)]
+mod ground_truth_tests {
+    use super::*;
+
+    /// Reads a binary little-endian PLY with float x y z first and a uchar/int face list.
+    pub(crate) fn read_mesh(path: &str) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
+        let data = std::fs::read(path).ok()?;
+        let end = data.windows(11).position(|w| w == b"end_header\n")? + 11;
+        let header = std::str::from_utf8(&data[..end]).ok()?;
+        let (mut nv, mut nf, mut props, mut in_v) = (0usize, 0usize, 0usize, false);
+        for line in header.lines() {
+            let w: Vec<&str> = line.split_whitespace().collect();
+            if w.first() == Some(&"element") {
+                in_v = w[1] == "vertex";
+                if in_v {
+                    nv = w[2].parse().ok()?;
+                } else if w[1] == "face" {
+                    nf = w[2].parse().ok()?;
+                }
+            } else if w.first() == Some(&"property") && in_v {
+                props += 1;
+            }
+        }
+        let f = |o: usize| f32::from_le_bytes(data[o..o + 4].try_into().unwrap());
+        let v = (0..nv).map(|i| {
+            let o = end + i * props * 4;
+            Vec3::new(f(o), f(o + 4), f(o + 8))
+        });
+        let v: Vec<Vec3> = v.collect();
+        let mut o = end + nv * props * 4;
+        let mut t = Vec::new();
+        for _ in 0..nf {
+            let c = data[o] as usize;
+            let idx: Vec<u32> = (0..c)
+                .map(|k| {
+                    i32::from_le_bytes(data[o + 1 + 4 * k..o + 5 + 4 * k].try_into().unwrap())
+                        as u32
+                })
+                .collect();
+            o += 1 + 4 * c;
+            if c == 3 {
+                t.push([idx[0], idx[1], idx[2]]);
+            }
+        }
+        Some((v, t))
+    }
+
+    #[test]
+    fn a_clean_ground_truth_mesh_has_no_intersecting_neighbours() {
+        for name in ["paper_ball_441_gt"] {
+            let path = format!("../shared/data/{name}.ply");
+            let Some((v, t)) = read_mesh(&path) else {
+                eprintln!("SKIPPED: {path} not found");
+                continue;
+            };
+            let mut bad = 0;
+            for i in 0..t.len() {
+                for j in i + 1..t.len() {
+                    let (a, b) = (t[i], t[j]);
+                    let shared = shared_corners(&a, &b);
+                    let pa = a.map(|k| v[k as usize]);
+                    let pb = b.map(|k| v[k as usize]);
+                    // The Beethoven truth repeats vertices under other indices and has a few
+                    // zero-area faces: neither can occur in our meshes.
+                    let flat = |p: [Vec3; 3]| triangle_normal(p[0], p[1], p[2]) == Vec3::ZERO;
+                    let aliased = pa.iter().any(|x| pb.contains(x)) && shared.is_empty();
+                    if flat(pa) || flat(pb) || aliased {
+                        continue;
+                    }
+                    if triangles_intersect(pa, pb, &shared) {
+                        bad += 1;
+                        if bad < 5 {
+                            eprintln!("{name}: {a:?} {b:?} shared {shared:?}");
+                        }
+                    }
+                }
+            }
+            assert_eq!(bad, 0, "{name}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod regression_tests {
+    use super::*;
+
+    #[test]
+    fn overlapping_fan_triangles_on_a_sphere_grid() {
+        let p362 = Vec3::new(0.47552827, 0.3454915, 0.809017);
+        let p363 = Vec3::new(0.3454915, 0.47552827, 0.809017);
+        let p330 = Vec3::new(0.18163563, 0.559017, 0.809017);
+        let p359 = Vec3::new(0.36728603, 0.26684892, 0.8910065);
+        let p326 = Vec3::new(0.26684892, 0.36728603, 0.8910065);
+        // B lies under A as a chord of the sphere: they do not intersect, they fold. The
+        // intersection test must say so; the front's sector test is what refuses B.
+        let a = [p362, p363, p326];
+        let b = [p359, p362, p330];
+        assert!(!triangles_intersect(a, b, &[(0, 1)]));
+    }
+}

@@ -1,0 +1,248 @@
+//! The spatial hash grid of the paper: space cut into cubes of one size, only the occupied cubes
+//! stored, in an open-addressing table from cell coordinates to a run of points.
+//!
+//! Points are stored sorted by cell, so a cell's points are contiguous and the k-NN search scans
+//! memory in order. The cell size is chosen from the data, not from the bounding box alone:
+//! the cost of a neighbour query is the number of points in the cells it visits, so we aim at a
+//! point-weighted mean occupancy (Σ occupancy² / n) the caller chooses (about k/2 for k-NN). A first guess assumes the points lie on a surface spanning the
+//! bounding box; up to `MAX_REFINE` counting passes correct it (a volume, a dense cluster inside
+//! a large box).
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// Cell coordinates are clamped to ±2^20 so that a key packs into 63 bits.
+const COORD_LIMIT: i64 = 1 << 20;
+/// Accepted band around the target occupancy, as factors of it, before another counting pass.
+const OCCUPANCY_BAND: (f32, f32) = (0.4, 2.5);
+const MAX_REFINE: usize = 6;
+
+pub(crate) struct Grid {
+    origin: Vec3,
+    cell: f32,
+    inv_cell: f32,
+    /// Cell table: `slots[h]` = index into `cells` + 1, or 0 for empty.
+    slots: Vec<u32>,
+    mask: u64,
+    /// Per occupied cell: its key and the range of `order` it covers.
+    cells: Vec<(u64, u32, u32)>,
+    /// Point indices sorted by cell (then by index: deterministic).
+    pub(crate) order: Vec<u32>,
+}
+
+fn pack(c: [i64; 3]) -> u64 {
+    let f = |x: i64| (x.clamp(-COORD_LIMIT, COORD_LIMIT - 1) + COORD_LIMIT) as u64;
+    (f(c[0]) << 42) | (f(c[1]) << 21) | f(c[2])
+}
+
+fn hash(key: u64, mask: u64) -> u64 {
+    (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 20) & mask
+}
+
+impl Grid {
+    /// Builds the grid over `positions` with a cell size chosen from the data so that a cell
+    /// holds about `target` points (see module docs). For k-NN, `target ≈ k/2` lets most
+    /// queries finish in the 27 cells around the point.
+    pub(crate) fn build(positions: &[Vec3], target: f32) -> Grid {
+        let (lo, hi) = bounds(positions);
+        let cell = choose_cell_size(positions, lo, hi, target);
+        Grid::with_cell_size(positions, lo, cell)
+    }
+
+    /// Builds the grid with a given cell size (coarser levels of the k-NN fallback use this).
+    pub(crate) fn with_cell_size(positions: &[Vec3], origin: Vec3, cell: f32) -> Grid {
+        let inv_cell = 1.0 / cell;
+        let mut keyed: Vec<(u64, u32)> = positions
+            .par_iter()
+            .enumerate()
+            .map(|(i, &p)| (pack(cell_of(p, origin, inv_cell)), i as u32))
+            .collect();
+        keyed.par_sort_unstable();
+        let mut cells: Vec<(u64, u32, u32)> = Vec::new();
+        let mut order = Vec::with_capacity(keyed.len());
+        for (pos, &(key, i)) in keyed.iter().enumerate() {
+            match cells.last_mut() {
+                Some(last) if last.0 == key => last.2 += 1,
+                _ => cells.push((key, pos as u32, 1)),
+            }
+            order.push(i);
+        }
+        let capacity = (cells.len() * 2).next_power_of_two().max(16);
+        let mask = capacity as u64 - 1;
+        let mut slots = vec![0u32; capacity];
+        for (ci, &(key, _, _)) in cells.iter().enumerate() {
+            let mut h = hash(key, mask);
+            while slots[h as usize] != 0 {
+                h = (h + 1) & mask;
+            }
+            slots[h as usize] = ci as u32 + 1;
+        }
+        Grid {
+            origin,
+            cell,
+            inv_cell,
+            slots,
+            mask,
+            cells,
+            order,
+        }
+    }
+
+    pub(crate) fn cell_size(&self) -> f32 {
+        self.cell
+    }
+
+    pub(crate) fn origin(&self) -> Vec3 {
+        self.origin
+    }
+
+    /// Integer cell coordinates of a position.
+    pub(crate) fn cell_of(&self, p: Vec3) -> [i64; 3] {
+        cell_of(p, self.origin, self.inv_cell)
+    }
+
+    /// Lower corner of a cell.
+    pub(crate) fn cell_min(&self, c: [i64; 3]) -> Vec3 {
+        self.origin + Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) * self.cell
+    }
+
+    /// The points in cell `c` (empty when the cell is not occupied).
+    pub(crate) fn points_in(&self, c: [i64; 3]) -> &[u32] {
+        if c.iter().any(|&x| !(-COORD_LIMIT..COORD_LIMIT).contains(&x)) {
+            return &[];
+        }
+        let key = pack(c);
+        let mut h = hash(key, self.mask);
+        loop {
+            let s = self.slots[h as usize];
+            if s == 0 {
+                return &[];
+            }
+            let (k, start, len) = self.cells[s as usize - 1];
+            if k == key {
+                return &self.order[start as usize..(start + len) as usize];
+            }
+            h = (h + 1) & self.mask;
+        }
+    }
+
+    /// Renumbers the points so that index = position in cell order (the caller permutes its
+    /// positions the same way); returns the old index of each new one.
+    pub(crate) fn renumber(&mut self) -> Vec<u32> {
+        let old = std::mem::take(&mut self.order);
+        self.order = (0..old.len() as u32).collect();
+        old
+    }
+
+    pub(crate) fn occupied_cells(&self) -> usize {
+        self.cells.len()
+    }
+}
+
+fn cell_of(p: Vec3, origin: Vec3, inv_cell: f32) -> [i64; 3] {
+    let q = (p - origin) * inv_cell;
+    [q.x.floor() as i64, q.y.floor() as i64, q.z.floor() as i64]
+}
+
+pub(crate) fn bounds(positions: &[Vec3]) -> (Vec3, Vec3) {
+    positions
+        .par_iter()
+        .fold(
+            || (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        )
+        .reduce(
+            || (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |a, b| (a.0.min(b.0), a.1.max(b.1)),
+        )
+}
+
+/// Point-weighted mean occupancy Σ occ² / n of a grid of the given cell size.
+fn weighted_occupancy(positions: &[Vec3], origin: Vec3, cell: f32) -> f32 {
+    let inv = 1.0 / cell;
+    let mut keys: Vec<u64> = positions
+        .par_iter()
+        .map(|&p| pack(cell_of(p, origin, inv)))
+        .collect();
+    keys.par_sort_unstable();
+    let mut sum = 0f64;
+    let mut run = 0f64;
+    for (i, &k) in keys.iter().enumerate() {
+        run += 1.0;
+        if i + 1 == keys.len() || keys[i + 1] != k {
+            sum += run * run;
+            run = 0.0;
+        }
+    }
+    (sum / positions.len().max(1) as f64) as f32
+}
+
+fn choose_cell_size(positions: &[Vec3], lo: Vec3, hi: Vec3, target: f32) -> f32 {
+    let n = positions.len().max(1) as f32;
+    let e = (hi - lo).max(Vec3::splat(0.0));
+    let extent = e.max_element();
+    if extent <= 0.0 {
+        return 1.0;
+    }
+    // The smallest cell the packed keys allow over this extent, and one that is not absurdly
+    // small against float resolution.
+    let min_cell = (extent / (COORD_LIMIT as f32)).max(extent * 1e-7);
+    // Surface guess: the largest face of the box, sampled by n points.
+    let area = (e.x * e.y)
+        .max(e.y * e.z)
+        .max(e.z * e.x)
+        .max(extent * extent * 1e-6);
+    let mut cell = ((area / n).sqrt() * target.sqrt()).clamp(min_cell, extent * 2.0);
+    for _ in 0..MAX_REFINE {
+        let w = weighted_occupancy(positions, lo, cell);
+        if (OCCUPANCY_BAND.0 * target..=OCCUPANCY_BAND.1 * target).contains(&w) {
+            break;
+        }
+        // Occupancy grows like cell² on a surface; the square root is the right correction
+        // there and a cautious one in a volume (cell³).
+        let factor = (target / w.max(1e-3)).sqrt().clamp(0.125, 8.0);
+        let next = (cell * factor).clamp(min_cell, extent * 2.0);
+        if next == cell {
+            break;
+        }
+        cell = next;
+    }
+    cell
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_point_is_in_the_cell_of_its_position() {
+        let pts: Vec<Vec3> = (0..1000)
+            .map(|i| {
+                let t = i as f32 * 0.37;
+                Vec3::new(t.sin(), t.cos(), (t * 0.1).sin())
+            })
+            .collect();
+        let g = Grid::build(&pts, 4.0);
+        let mut seen = 0;
+        for (i, &p) in pts.iter().enumerate() {
+            let c = g.cell_of(p);
+            assert!(g.points_in(c).contains(&(i as u32)));
+            seen += 1;
+        }
+        assert_eq!(seen, 1000);
+        assert_eq!(g.order.len(), 1000);
+    }
+
+    #[test]
+    fn occupancy_lands_near_the_target_on_a_plane() {
+        let pts: Vec<Vec3> = (0..10_000)
+            .map(|i| Vec3::new((i % 100) as f32, (i / 100) as f32, 0.0))
+            .collect();
+        let g = Grid::build(&pts, 8.0);
+        let w = weighted_occupancy(&pts, g.origin(), g.cell_size());
+        assert!(
+            (OCCUPANCY_BAND.0 * 8.0..=OCCUPANCY_BAND.1 * 8.0).contains(&w),
+            "occupancy {w}"
+        );
+    }
+}

@@ -1,0 +1,265 @@
+//! The k nearest neighbours of every point, from the hash grid.
+//!
+//! A query scans shells of cells around the point's cell (Chebyshev rings) until it holds k
+//! points and no unscanned cell can hold a nearer one. A query that would visit more than
+//! `CELL_BUDGET` cells (a sparse region of a cloud whose density varies a lot) is redone on a
+//! grid `COARSEN`× coarser, built once for all such points, so that the cost per point stays
+//! bounded whatever the density contrast. Ties are broken by index, so the lists are the same
+//! for any thread count.
+
+use crate::Error;
+use crate::grid::Grid;
+use crate::pipeline::Workers;
+use crate::progress::{Reporter, Stage};
+use glam::Vec3;
+use rayon::prelude::*;
+
+pub(crate) const NONE: u32 = u32::MAX;
+const CELL_BUDGET: usize = 343; // a 7×7×7 block
+const COARSEN: f32 = 4.0;
+const MAX_LEVELS: usize = 12;
+
+/// `k` neighbours per point, nearest first, `NONE`-padded when the cloud has fewer points.
+pub(crate) struct Neighbours {
+    pub k: usize,
+    pub ids: Vec<u32>,
+}
+
+impl Neighbours {
+    pub(crate) fn of(&self, i: u32) -> &[u32] {
+        let s = i as usize * self.k;
+        let row = &self.ids[s..s + self.k];
+        let len = row.iter().position(|&j| j == NONE).unwrap_or(self.k);
+        &row[..len]
+    }
+}
+
+/// A bounded list of the best (distance², index) pairs, sorted ascending.
+struct Best {
+    k: usize,
+    items: Vec<(f32, u32)>,
+}
+
+impl Best {
+    fn clear(&mut self) {
+        self.items.clear();
+    }
+    fn worst(&self) -> f32 {
+        if self.items.len() < self.k {
+            f32::INFINITY
+        } else {
+            self.items[self.k - 1].0
+        }
+    }
+    fn offer(&mut self, d2: f32, j: u32) {
+        if self.items.len() == self.k {
+            let w = self.items[self.k - 1];
+            if (d2, j) >= w {
+                return;
+            }
+            self.items.pop();
+        }
+        let at = self.items.partition_point(|&e| e < (d2, j));
+        self.items.insert(at, (d2, j));
+    }
+}
+
+/// Scans shells around point `i`; returns whether the answer is exact within the budget.
+fn query(grid: &Grid, positions: &[Vec3], i: u32, best: &mut Best) -> bool {
+    best.clear();
+    let p = positions[i as usize];
+    let c = grid.cell_of(p);
+    let lo = grid.cell_min(c);
+    let s = grid.cell_size();
+    let wall = (p - lo).min(lo + Vec3::splat(s) - p).min_element().max(0.0);
+    let mut visited = 0usize;
+    let scan = |cell: [i64; 3], best: &mut Best| {
+        for &j in grid.points_in(cell) {
+            if j != i {
+                best.offer(positions[j as usize].distance_squared(p), j);
+            }
+        }
+    };
+    let mut r: i64 = 0;
+    loop {
+        if r == 0 {
+            scan(c, best);
+            visited += 1;
+        } else {
+            for dx in -r..=r {
+                for dy in -r..=r {
+                    let edge = dx.abs() == r || dy.abs() == r;
+                    let step = if edge { 1 } else { 2 * r as usize };
+                    let mut dz = -r;
+                    while dz <= r {
+                        scan([c[0] + dx, c[1] + dy, c[2] + dz], best);
+                        visited += 1;
+                        dz += step as i64;
+                    }
+                }
+            }
+        }
+        // Every point not yet seen is at least this far away.
+        let reach = r as f32 * s + wall;
+        if best.worst() <= reach * reach {
+            return true;
+        }
+        let next_shell = (2 * r as usize + 3).pow(3) - (2 * r as usize + 1).pow(3);
+        if visited + next_shell > CELL_BUDGET {
+            return false;
+        }
+        r += 1;
+    }
+}
+
+/// Computes the neighbour lists of all points, reporting progress as it goes. The points are
+/// expected in grid order (see `Grid::renumber`), so that consecutive queries touch the same cells.
+pub(crate) fn compute(
+    positions: &[Vec3],
+    grid: &Grid,
+    k: usize,
+    workers: &Workers,
+    reporter: &mut Reporter,
+) -> Result<Neighbours, Error> {
+    let n = positions.len();
+    let k = k.min(n.saturating_sub(1)).max(1);
+    let mut ids = vec![NONE; n * k];
+    let rows_per_block = (n / 100).clamp(1024, 1 << 16);
+    let mut pending: Vec<u32> = Vec::new();
+    let mut done = 0usize;
+    for (b, block) in ids.chunks_mut(rows_per_block * k).enumerate() {
+        let first = b * rows_per_block;
+        let incomplete: Vec<u32> = workers.run(|| {
+            block
+                .par_chunks_mut(k)
+                .enumerate()
+                .map_init(
+                    || Best {
+                        k,
+                        items: Vec::with_capacity(k + 1),
+                    },
+                    |best, (r, row)| {
+                        let i = (first + r) as u32;
+                        let exact = query(grid, positions, i, best);
+                        fill(best, row);
+                        if exact { NONE } else { i }
+                    },
+                )
+                .filter(|&i| i != NONE)
+                .collect()
+        });
+        pending.extend(incomplete);
+        done += block.len() / k;
+        reporter.tick(Stage::Neighbours, done as f32 / n as f32)?;
+    }
+    // Points whose neighbourhood was too sparse for the budget: coarser grids until exact.
+    let mut cell = grid.cell_size();
+    for level in 0..MAX_LEVELS {
+        if pending.is_empty() {
+            break;
+        }
+        cell *= COARSEN;
+        let coarse = workers.run(|| Grid::with_cell_size(positions, grid.origin(), cell));
+        let last = level + 1 == MAX_LEVELS || coarse.occupied_cells() <= 1;
+        let results: Vec<(u32, bool, Vec<u32>)> = workers.run(|| {
+            pending
+                .par_iter()
+                .map_init(
+                    || Best {
+                        k,
+                        items: Vec::with_capacity(k + 1),
+                    },
+                    |best, &i| {
+                        let exact = query(&coarse, positions, i, best);
+                        let mut row = vec![NONE; k];
+                        fill(best, &mut row);
+                        (i, exact, row)
+                    },
+                )
+                .collect()
+        });
+        pending.clear();
+        for (i, exact, row) in results {
+            ids[i as usize * k..(i as usize + 1) * k].copy_from_slice(&row);
+            if !exact && !last {
+                pending.push(i);
+            }
+        }
+        reporter.tick(Stage::Neighbours, 1.0)?;
+    }
+    Ok(Neighbours { k, ids })
+}
+
+fn fill(best: &Best, row: &mut [u32]) {
+    row.fill(NONE);
+    for (slot, &(_, j)) in row.iter_mut().zip(best.items.iter()) {
+        *slot = j;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ops::ControlFlow;
+
+    fn brute(positions: &[Vec3], i: usize, k: usize) -> Vec<u32> {
+        let mut all: Vec<(f32, u32)> = (0..positions.len())
+            .filter(|&j| j != i)
+            .map(|j| (positions[j].distance_squared(positions[i]), j as u32))
+            .collect();
+        all.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        all.truncate(k);
+        all.into_iter().map(|e| e.1).collect()
+    }
+
+    fn check(positions: &[Vec3], k: usize) {
+        let mut grid = Grid::build(positions, (k as f32 / 2.0).max(4.0));
+        let positions: Vec<Vec3> = grid.order.iter().map(|&i| positions[i as usize]).collect();
+        let perm = grid.renumber();
+        let positions = &positions[..];
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        let nb = compute(positions, &grid, k, &Workers::new(0).unwrap(), &mut rep).unwrap();
+        for (i, input) in perm.iter().enumerate() {
+            let want = brute(positions, i, nb.k);
+            assert_eq!(nb.of(i as u32), &want[..], "point {i} (input {input})");
+        }
+    }
+
+    fn lcg(seed: &mut u64) -> f32 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*seed >> 40) as f32) / (1u64 << 24) as f32
+    }
+
+    #[test]
+    fn equals_brute_force_on_random_clouds() {
+        let mut s = 7u64;
+        let pts: Vec<Vec3> = (0..2000)
+            .map(|_| Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)))
+            .collect();
+        check(&pts, 16);
+    }
+
+    #[test]
+    fn equals_brute_force_with_duplicates_and_k_above_n() {
+        let mut s = 11u64;
+        let mut pts: Vec<Vec3> = (0..30)
+            .map(|_| Vec3::new(lcg(&mut s), lcg(&mut s), 0.0))
+            .collect();
+        pts.extend_from_slice(&pts.clone()[..10]);
+        check(&pts, 64);
+    }
+
+    #[test]
+    fn equals_brute_force_when_all_points_share_a_cell_or_density_varies() {
+        let mut s = 3u64;
+        // A tight cluster plus a few far points: the cluster fills one cell of a naive grid.
+        let mut pts: Vec<Vec3> = (0..500)
+            .map(|_| Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 1e-3)
+            .collect();
+        pts.extend((0..40).map(|_| Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 100.0));
+        check(&pts, 12);
+    }
+}

@@ -1,0 +1,276 @@
+//! The growing mesh: triangles, the vertex → triangle incidence, and the front.
+//!
+//! The front is the set of boundary half-edges: `next[u] = v` when the edge u→v bounds the mesh
+//! (a triangle holds v→u and nothing holds u→v yet). The growth keeps every vertex manifold at
+//! every step, so a front vertex has exactly one outgoing and one incoming front edge and two
+//! arrays hold the whole front: no edge list to search, no allocation per edge. A vertex is
+//! *free* (in no triangle), *on the front*, or *interior* (its fan is a closed disk: the paper's
+//! interior point, which no new triangle may use).
+//!
+//! New triangles are added as a *patch* of one or two triangles, checked as a whole by
+//! [`Mesh::check_patch`]: a patch may consume front edges, must create every other edge fresh,
+//! and must leave each vertex with at most one front edge out and one in. Those few rules cover
+//! the cases of an advancing front: extension (a free vertex), ear filling (a neighbour on the
+//! front), hole filling (a 3-edge loop) and gluing (a distant front vertex, made manifold by the
+//! ear that a two-triangle patch adds with it).
+
+use glam::Vec3;
+
+pub(crate) const NONE: u32 = u32::MAX;
+
+pub(crate) struct Mesh {
+    pub tris: Vec<[u32; 3]>,
+    pub normals: Vec<Vec3>,
+    /// Per corner (3·t + i): the next corner at the same vertex, or NONE.
+    corner_next: Vec<u32>,
+    /// Per vertex: its first corner, or NONE when the vertex is free.
+    first_corner: Vec<u32>,
+    /// Front successor and predecessor of each vertex (NONE when not on the front).
+    pub next: Vec<u32>,
+    pub prev: Vec<u32>,
+    /// For a front edge u→next[u]: the triangle that holds next[u]→u.
+    pub front_tri: Vec<u32>,
+}
+
+/// What a valid patch does to the front.
+#[derive(Debug, Default)]
+pub(crate) struct PatchEffect {
+    /// Front edges (u, v) the patch closes, with the patch triangle that closes each and the
+    /// existing triangle across it.
+    pub consumed: Vec<(u32, u32, usize, u32)>,
+    /// Pairs of patch triangles sharing an edge.
+    pub internal: Vec<(usize, usize)>,
+}
+
+impl Mesh {
+    pub(crate) fn new(n: usize) -> Mesh {
+        Mesh {
+            tris: Vec::new(),
+            normals: Vec::new(),
+            corner_next: Vec::new(),
+            first_corner: vec![NONE; n],
+            next: vec![NONE; n],
+            prev: vec![NONE; n],
+            front_tri: vec![NONE; n],
+        }
+    }
+
+    pub(crate) fn in_mesh(&self, v: u32) -> bool {
+        self.first_corner[v as usize] != NONE
+    }
+
+    pub(crate) fn on_front(&self, v: u32) -> bool {
+        self.next[v as usize] != NONE
+    }
+
+    /// In the mesh with a closed fan: no triangle may be added at it.
+    pub(crate) fn is_interior(&self, v: u32) -> bool {
+        self.in_mesh(v) && !self.on_front(v)
+    }
+
+    /// Triangles incident to `v`.
+    pub(crate) fn triangles_at(&self, v: u32) -> impl Iterator<Item = u32> + '_ {
+        let mut c = self.first_corner[v as usize];
+        std::iter::from_fn(move || {
+            if c == NONE {
+                return None;
+            }
+            let t = c / 3;
+            c = self.corner_next[c as usize];
+            Some(t)
+        })
+    }
+
+    /// Whether some triangle has the edge {a, b}.
+    pub(crate) fn edge_exists(&self, a: u32, b: u32) -> bool {
+        self.triangles_at(a)
+            .any(|t| self.tris[t as usize].contains(&b))
+    }
+
+    /// The vertex of the triangle that holds v→u (the front edge u→v) opposite the edge.
+    pub(crate) fn front_apex(&self, u: u32) -> u32 {
+        let t = self.tris[self.front_tri[u as usize] as usize];
+        let v = self.next[u as usize];
+        t.into_iter().find(|&x| x != u && x != v).unwrap_or(NONE)
+    }
+
+    /// Checks the topology of a patch of triangles against the current mesh; `None` when adding
+    /// it would make an edge or a vertex non-manifold or break the orientation.
+    pub(crate) fn check_patch(&self, patch: &[[u32; 3]]) -> Option<PatchEffect> {
+        let mut effect = PatchEffect::default();
+        // Local copies of the front links of the patch's vertices (at most 6 of them).
+        let mut local: Vec<(u32, u32, u32)> = Vec::with_capacity(6);
+        for t in patch {
+            for &x in t {
+                if self.is_interior(x) {
+                    return None;
+                }
+                if !local.iter().any(|e| e.0 == x) {
+                    local.push((x, self.next[x as usize], self.prev[x as usize]));
+                }
+            }
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                return None;
+            }
+        }
+        let slot = |local: &mut Vec<(u32, u32, u32)>, x: u32| -> usize {
+            local.iter().position(|e| e.0 == x).unwrap_or(0)
+        };
+        let mut fresh: Vec<(u32, u32)> = Vec::new();
+        for (pi, t) in patch.iter().enumerate() {
+            for i in 0..3 {
+                let (x, y) = (t[i], t[(i + 1) % 3]);
+                if let Some(pj) = patch.iter().position(|s| has_half_edge(s, y, x)) {
+                    if pj == pi {
+                        return None;
+                    }
+                    if pi < pj {
+                        if self.edge_exists(x, y) {
+                            return None;
+                        }
+                        effect.internal.push((pi, pj));
+                    }
+                    continue;
+                }
+                if patch
+                    .iter()
+                    .enumerate()
+                    .any(|(pj, s)| pj != pi && has_half_edge(s, x, y))
+                {
+                    return None; // the same half-edge twice: inconsistent orientation
+                }
+                if self.next[x as usize] == y {
+                    effect.consumed.push((x, y, pi, self.front_tri[x as usize]));
+                    let (sx, sy) = (slot(&mut local, x), slot(&mut local, y));
+                    local[sx].1 = NONE;
+                    local[sy].2 = NONE;
+                } else {
+                    if self.edge_exists(x, y) {
+                        return None;
+                    }
+                    fresh.push((y, x));
+                }
+            }
+        }
+        for &(y, x) in &fresh {
+            let (sy, sx) = (slot(&mut local, y), slot(&mut local, x));
+            if local[sy].1 != NONE || local[sx].2 != NONE {
+                return None; // a second front edge at a vertex: a bowtie
+            }
+            local[sy].1 = x;
+            local[sx].2 = y;
+        }
+        Some(effect)
+    }
+
+    /// Adds a patch that [`Mesh::check_patch`] accepted; returns the vertices whose outgoing front
+    /// edge is new.
+    pub(crate) fn apply_patch(&mut self, patch: &[[u32; 3]], positions: &[Vec3]) -> Vec<u32> {
+        let base = self.tris.len() as u32;
+        let mut fresh = Vec::with_capacity(4);
+        // Close consumed front edges first, then open the new ones.
+        for t in patch {
+            for i in 0..3 {
+                let (x, y) = (t[i], t[(i + 1) % 3]);
+                if self.next[x as usize] == y {
+                    self.next[x as usize] = NONE;
+                    self.prev[y as usize] = NONE;
+                    self.front_tri[x as usize] = NONE;
+                }
+            }
+        }
+        for (pi, t) in patch.iter().enumerate() {
+            for i in 0..3 {
+                let (x, y) = (t[i], t[(i + 1) % 3]);
+                let internal = patch.iter().any(|s| has_half_edge(s, y, x));
+                let had_triangle = self.edge_exists(x, y);
+                if !internal && !had_triangle {
+                    self.next[y as usize] = x;
+                    self.prev[x as usize] = y;
+                    self.front_tri[y as usize] = base + pi as u32;
+                    fresh.push(y);
+                }
+            }
+            // Link after the loop above so `edge_exists` sees only older triangles.
+        }
+        for t in patch {
+            self.push_triangle(*t, positions);
+        }
+        fresh
+    }
+
+    fn push_triangle(&mut self, t: [u32; 3], positions: &[Vec3]) {
+        let ti = self.tris.len() as u32;
+        let p = t.map(|v| positions[v as usize]);
+        self.normals
+            .push(crate::geometry::triangle_normal(p[0], p[1], p[2]));
+        self.tris.push(t);
+        for (i, &v) in t.iter().enumerate() {
+            self.corner_next.push(self.first_corner[v as usize]);
+            self.first_corner[v as usize] = ti * 3 + i as u32;
+        }
+    }
+}
+
+pub(crate) fn has_half_edge(t: &[u32; 3], x: u32, y: u32) -> bool {
+    (t[0] == x && t[1] == y) || (t[1] == x && t[2] == y) || (t[2] == x && t[0] == y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> (Vec<Vec3>, Mesh) {
+        let p = vec![
+            Vec3::new(0., 0., 0.),
+            Vec3::new(1., 0., 0.),
+            Vec3::new(1., 1., 0.),
+            Vec3::new(0., 1., 0.),
+            Vec3::new(2., 0.5, 0.),
+            Vec3::new(0.5, 3., 0.),
+        ];
+        let mut m = Mesh::new(p.len());
+        assert!(m.check_patch(&[[0, 1, 2]]).is_some());
+        m.apply_patch(&[[0, 1, 2]], &p);
+        (p, m)
+    }
+
+    #[test]
+    fn a_seed_opens_three_front_edges_against_its_orientation() {
+        let (_, m) = square();
+        assert_eq!(m.next[1], 0);
+        assert_eq!(m.next[0], 2);
+        assert_eq!(m.next[2], 1);
+        assert_eq!(m.front_apex(1), 2);
+    }
+
+    #[test]
+    fn extension_and_ear_keep_one_front_edge_per_vertex() {
+        let (p, mut m) = square();
+        // Extend across front edge 0→2 with free vertex 3: triangle (0, 2, 3).
+        let e = m.check_patch(&[[0, 2, 3]]).expect("extension");
+        assert_eq!(e.consumed.len(), 1);
+        m.apply_patch(&[[0, 2, 3]], &p);
+        assert_eq!((m.next[0], m.next[3], m.next[2]), (3, 2, 1));
+        // Reusing the same orientation twice is refused.
+        assert!(m.check_patch(&[[0, 1, 3]]).is_none());
+        // Ear at vertex 2: front 3→2→1, triangle (3, 2, 1).
+        assert!(m.check_patch(&[[3, 2, 1]]).is_some());
+        m.apply_patch(&[[3, 2, 1]], &p);
+        assert!(m.is_interior(2));
+        // A triangle at an interior vertex is refused.
+        assert!(m.check_patch(&[[2, 4, 5]]).is_none());
+        // The last three front edges form a 3-loop 1→0→3→1; closing it empties the front.
+        assert!(m.check_patch(&[[1, 0, 3]]).is_some());
+        m.apply_patch(&[[1, 0, 3]], &p);
+        assert!((0..4).all(|v| !m.on_front(v)));
+    }
+
+    #[test]
+    fn touching_a_front_vertex_alone_is_a_bowtie_and_refused() {
+        let (p, mut m) = square();
+        m.apply_patch(&[[0, 2, 3]], &p);
+        // Seed-like triangle at front vertex 3 with two free vertices.
+        assert!(m.check_patch(&[[3, 4, 5]]).is_none());
+    }
+}

@@ -1,0 +1,301 @@
+//! The whole run, stage by stage: validate and centre, merge exact duplicates, build the grid,
+//! find neighbours, merge near duplicates, grow from seeds, close holes, orient and count.
+
+use crate::cloud::{self, PointSource};
+use crate::front::Builder;
+use crate::grid::Grid;
+use crate::knn::{self, NONE};
+use crate::progress::{Reporter, Stage};
+use crate::rules::Rules;
+use crate::{Error, Params, PointStatus, Summary, Triangulation};
+use crate::{dedup, holes, seed, topology};
+use glam::Vec3;
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+pub(crate) fn run(
+    source: &dyn PointSource,
+    params: &Params,
+    progress: &mut dyn FnMut(Stage, f32) -> ControlFlow<()>,
+) -> Result<Triangulation, Error> {
+    params.validate()?;
+    if params.max_points > 0 && source.len() > params.max_points {
+        return Err(Error::TooManyPoints {
+            points: source.len(),
+            limit: params.max_points,
+        });
+    }
+    let workers = Workers::new(params.threads)?;
+    run_stages(source, params, &workers, progress)
+}
+
+/// The threads the parallel stages run on: the global rayon pool, or a pool of the size the
+/// caller asked for. The progress callback is not `Send`, so the stages stay on the caller's
+/// thread and hand their parallel loops to the pool one at a time.
+pub(crate) struct Workers(Option<rayon::ThreadPool>);
+
+impl Workers {
+    pub(crate) fn new(threads: usize) -> Result<Workers, Error> {
+        if threads == 0 {
+            return Ok(Workers(None));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map(|p| Workers(Some(p)))
+            .map_err(|e| Error::Internal(format!("cannot start {threads} threads: {e}")))
+    }
+
+    pub(crate) fn run<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match &self.0 {
+            Some(pool) => pool.install(f),
+            None => f(),
+        }
+    }
+}
+
+/// Times each stage into the summary.
+struct Clock {
+    times: Vec<(Stage, std::time::Duration)>,
+    at: Instant,
+}
+
+impl Clock {
+    fn lap(&mut self, stage: Stage) {
+        let now = Instant::now();
+        self.times.push((stage, now - self.at));
+        self.at = now;
+    }
+}
+
+fn run_stages(
+    source: &dyn PointSource,
+    params: &Params,
+    workers: &Workers,
+    progress: &mut dyn FnMut(Stage, f32) -> ControlFlow<()>,
+) -> Result<Triangulation, Error> {
+    let mut rep = Reporter::new(progress);
+    let mut clock = Clock {
+        times: Vec::new(),
+        at: Instant::now(),
+    };
+    let n = source.len();
+
+    rep.force(Stage::Validate, 0.0)?;
+    let cloud = workers.run(|| cloud::load(source))?;
+    rep.tick(Stage::Validate, 0.5)?;
+    let first = workers.run(|| dedup::exact(&cloud.positions));
+    rep.tick(Stage::Validate, 0.9)?;
+    let distinct: Vec<u32> = (0..n as u32).filter(|&i| first[i as usize] == i).collect();
+    if distinct.len() < 3 {
+        return Err(Error::TooFewPoints {
+            points: n,
+            distinct: distinct.len(),
+        });
+    }
+    clock.lap(Stage::Validate);
+
+    rep.force(Stage::Grid, 0.0)?;
+    let spread: Vec<Vec3> = distinct
+        .iter()
+        .map(|&i| cloud.positions[i as usize])
+        .collect();
+    drop(cloud);
+    let target = (params.k as f32 / 2.0).max(4.0);
+    let mut grid = workers.run(|| Grid::build(&spread, target));
+    // Internal numbering follows the grid, so neighbours are near in memory too.
+    rep.tick(Stage::Grid, 0.6)?;
+    let perm = grid.renumber();
+    let pos: Vec<Vec3> = perm.iter().map(|&j| spread[j as usize]).collect();
+    let caller: Vec<u32> = perm.iter().map(|&j| distinct[j as usize]).collect();
+    drop(spread);
+    clock.lap(Stage::Grid);
+
+    rep.force(Stage::Neighbours, 0.0)?;
+    let nbrs = knn::compute(&pos, &grid, params.k, workers, &mut rep)?;
+    drop(grid);
+    clock.lap(Stage::Neighbours);
+
+    rep.force(Stage::Duplicates, 0.0)?;
+    let merged = workers.run(|| dedup::near(&pos, &nbrs, &caller, params.duplicate_tolerance));
+    let alive: Vec<bool> = merged.iter().map(|&m| m == NONE).collect();
+    let alive_count = alive.iter().filter(|&&a| a).count();
+    if alive_count < 3 {
+        return Err(Error::TooFewPoints {
+            points: n,
+            distinct: alive_count,
+        });
+    }
+    if collinear(&pos, &alive) {
+        return Err(Error::Collinear {
+            distinct: alive_count,
+        });
+    }
+    clock.lap(Stage::Duplicates);
+
+    rep.force(Stage::Growth, 0.0)?;
+    let mut b = Builder::new(&pos, &nbrs, &alive, Rules::from_params(params));
+    let mut seeds = 0usize;
+    for (visited, p1) in workers
+        .run(|| seed::seed_order(&pos))
+        .into_iter()
+        .enumerate()
+    {
+        if visited % 1024 == 0 {
+            rep.tick(
+                Stage::Growth,
+                (b.mesh.tris.len() / 2) as f32 / alive_count as f32,
+            )?;
+        }
+        if !alive[p1 as usize] || b.mesh.in_mesh(p1) {
+            continue;
+        }
+        if seed::try_seed(&mut b, p1) {
+            seeds += 1;
+            b.grow(&mut rep, 0, alive_count)?;
+            if !params.reseed {
+                break;
+            }
+        }
+    }
+    // Second pass: reopen every edge the strict rules left on the front, with a wider band.
+    let strict = b.rules;
+    b.rules = strict.relaxed();
+    b.ear_angle = crate::front::RELAXED_EAR_ANGLE_DEG.to_radians();
+    b.enqueue_all_front();
+    b.grow(&mut rep, 0, alive_count)?;
+    b.rules = strict;
+    clock.lap(Stage::Growth);
+
+    rep.force(Stage::Holes, 0.0)?;
+    let holes_closed = holes::close_holes(&mut b, params.max_hole_edges, &mut rep)?;
+    clock.lap(Stage::Holes);
+
+    rep.force(Stage::Finish, 0.0)?;
+    let boundary_loops = holes::front_loops(&b).len();
+    let on_front: Vec<bool> = (0..pos.len() as u32).map(|v| b.mesh.on_front(v)).collect();
+    let mut tris = std::mem::take(&mut b.mesh.tris);
+    rep.tick(Stage::Finish, 0.2)?;
+    let components = orient_closed_components(&pos, &mut tris, &on_front);
+    rep.tick(Stage::Finish, 0.5)?;
+    debug_assert!(
+        topology::analyze(pos.len(), &tris).is_clean(),
+        "the front lost its manifold guarantee"
+    );
+    let mut used = vec![false; pos.len()];
+    for t in &tris {
+        for &v in t {
+            used[v as usize] = true;
+        }
+    }
+    let triangles: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|v| caller[v as usize])).collect();
+    rep.tick(Stage::Finish, 0.8)?;
+    let mut status = vec![PointStatus::Unused; n];
+    for (i, &c) in caller.iter().enumerate() {
+        status[c as usize] = if merged[i] != NONE {
+            PointStatus::Duplicate(caller[merged[i] as usize])
+        } else if used[i] {
+            PointStatus::Used
+        } else {
+            PointStatus::Unused
+        };
+    }
+    for i in 0..n {
+        let f = first[i] as usize;
+        if f != i {
+            status[i] = match status[f] {
+                PointStatus::Duplicate(r) => PointStatus::Duplicate(r),
+                _ => PointStatus::Duplicate(f as u32),
+            };
+        }
+    }
+    let merged_duplicates = status
+        .iter()
+        .filter(|s| matches!(s, PointStatus::Duplicate(_)))
+        .count();
+    let unused_points = status
+        .iter()
+        .filter(|s| matches!(s, PointStatus::Unused))
+        .count();
+    clock.lap(Stage::Finish);
+    rep.force(Stage::Finish, 1.0)?;
+    let summary = Summary {
+        points: n,
+        distinct_points: n - merged_duplicates,
+        merged_duplicates,
+        triangles: triangles.len(),
+        boundary_loops,
+        components,
+        seeds,
+        holes_closed,
+        unused_points,
+        stage_times: clock.times,
+    };
+    Ok(Triangulation {
+        triangles,
+        point_status: status,
+        summary,
+    })
+}
+
+/// Whether all live points lie on one line (relative to the cloud's extent).
+fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
+    let live = || pos.iter().zip(alive).filter(|(_, a)| **a).map(|(p, _)| *p);
+    let Some(p0) = live().next() else { return true };
+    let p1 = live()
+        .max_by(|a, b| a.distance_squared(p0).total_cmp(&b.distance_squared(p0)))
+        .unwrap_or(p0);
+    let axis = p1 - p0;
+    let len = axis.length();
+    if len == 0.0 {
+        return true;
+    }
+    let dir = axis / len;
+    live().all(|p| {
+        let d = p - p0;
+        (d - dir * d.dot(dir)).length() <= 1e-6 * len
+    })
+}
+
+/// Flips every closed component whose signed volume is negative, so closed surfaces face out;
+/// returns the number of components. A component is closed when none of its vertices is on the
+/// front, which the growth already knows.
+fn orient_closed_components(pos: &[Vec3], tris: &mut [[u32; 3]], on_front: &[bool]) -> usize {
+    let n = pos.len();
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn find(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            let up = p[p[x as usize] as usize];
+            p[x as usize] = up;
+            x = up;
+        }
+        x
+    }
+    for t in tris.iter() {
+        for i in 0..2 {
+            let (a, b) = (find(&mut parent, t[i]), find(&mut parent, t[i + 1]));
+            if a != b {
+                parent[a.max(b) as usize] = a.min(b);
+            }
+        }
+    }
+    let mut open = vec![false; n];
+    let mut volume = vec![0f64; n];
+    let mut is_root = vec![false; n];
+    for t in tris.iter() {
+        let r = find(&mut parent, t[0]) as usize;
+        is_root[r] = true;
+        let [a, b, c] = t.map(|v| pos[v as usize].as_dvec3());
+        volume[r] += a.dot(b.cross(c));
+        if t.iter().any(|&v| on_front[v as usize]) {
+            open[r] = true;
+        }
+    }
+    for t in tris.iter_mut() {
+        let r = find(&mut parent, t[0]) as usize;
+        if !open[r] && volume[r] < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+    is_root.iter().filter(|&&r| r).count()
+}

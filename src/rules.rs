@@ -1,0 +1,185 @@
+//! The paper's candidate rules for expanding a front edge, and the "local optimum" among the
+//! candidates that pass them.
+//!
+//! For a front edge u→v whose mesh triangle has unit normal `n_old`, a candidate point c forms
+//! the triangle (u, v, c), which continues the orientation. It is *valid* when
+//! 1. its normal is within `max_normal_angle` of `n_old` (constraint 1: no sharp fold);
+//! 2. its distance to the edge is within [k1, k2] × the edge length (constraint 2: no needle,
+//!    no far reach);
+//! 3. both base angles at u and v are acute, so c projects inside the edge (constraint 3);
+//! 4. the topology allows it (constraint 4, checked by `Mesh::check_patch`: at most two
+//!    triangles per edge, no interior point, and in our version no bowtie vertex).
+//!
+//! The local optimum. Among valid candidates we take the one with the largest angle at c, less
+//! half the fold angle: `score = ∠ucv − ½·angle(n, n_old)`. The largest ∠ucv is the Delaunay
+//! choice of a planar advancing front (the point whose circle through u and v holds no other
+//! candidate on that side), so the mesh approaches the Delaunay triangulation of the surface
+//! where the surface is flat; the fold term is the paper's preference for the smoother of two
+//! good triangles (its Fig. 2a) and breaks the ties of regular grids towards the flatter one.
+
+use crate::geometry::angle_at;
+use glam::Vec3;
+
+/// Weight of the fold angle against the apex angle in the score (radians per radian).
+pub(crate) const FOLD_WEIGHT: f32 = 0.5;
+
+/// Rounding slack on rule 3, in units of the edge length: a right angle stays a right angle.
+const RIGHT_ANGLE_SLACK: f32 = 1e-5;
+
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Rules {
+    pub cos_max_normal: f32,
+    pub min_height: f32,
+    pub max_height: f32,
+}
+
+/// A candidate that passed the geometric rules.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Scored {
+    pub normal: Vec3,
+    pub score: f32,
+}
+
+impl Rules {
+    pub(crate) fn from_params(p: &crate::Params) -> Rules {
+        Rules {
+            cos_max_normal: p.max_normal_angle_deg.to_radians().cos(),
+            min_height: p.min_edge_distance_ratio,
+            max_height: p.max_edge_distance_ratio,
+        }
+    }
+
+    /// The rules of the second pass over edges the strict pass left open: the distance band
+    /// widened by 2× on both sides (the paper's 1/3..3 cannot mesh a sampling whose spacing is
+    /// anisotropic by more than 3:1, like the rings near the poles of a latitude–longitude grid),
+    /// folds and obtuse projections still refused.
+    pub(crate) fn relaxed(self) -> Rules {
+        Rules {
+            min_height: self.min_height * 0.5,
+            max_height: self.max_height * 2.0,
+            ..self
+        }
+    }
+
+    /// Applies rules 1–3 to the triangle (u, v, c) across an edge whose triangle has `n_old`.
+    pub(crate) fn evaluate(&self, u: Vec3, v: Vec3, c: Vec3, n_old: Vec3) -> Option<Scored> {
+        let e = v - u;
+        let len2 = e.length_squared();
+        if len2 <= 0.0 {
+            return None;
+        }
+        let cu = c - u;
+        let t = cu.dot(e) / len2;
+        // Rule 3: no obtuse base angle (the paper removes candidates whose dot product is
+        // negative; a right angle, as on a square grid, is kept).
+        if !(-RIGHT_ANGLE_SLACK..=1.0 + RIGHT_ANGLE_SLACK).contains(&t) {
+            return None;
+        }
+        // Rule 2: distance to the edge (its height, since the projection is inside).
+        let h2 = (cu - e * t).length_squared();
+        if h2 < self.min_height * self.min_height * len2
+            || h2 > self.max_height * self.max_height * len2
+        {
+            return None;
+        }
+        // Rule 1: normal angle.
+        let normal = e.cross(cu).normalize_or_zero();
+        let cos = normal.dot(n_old);
+        if normal == Vec3::ZERO || cos < self.cos_max_normal {
+            return None;
+        }
+        let fold = cos.clamp(-1.0, 1.0).acos();
+        Some(Scored {
+            normal,
+            score: angle_at(c, u, v) - FOLD_WEIGHT * fold,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rules() -> Rules {
+        Rules::from_params(&crate::Params::default())
+    }
+    const U: Vec3 = Vec3::new(0.0, 0.0, 0.0);
+    const V: Vec3 = Vec3::new(1.0, 0.0, 0.0);
+    const UP: Vec3 = Vec3::new(0.0, 0.0, 1.0);
+
+    #[test]
+    fn a_well_shaped_flat_candidate_passes() {
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(0.5, 0.8, 0.0), UP)
+                .is_some()
+        );
+    }
+
+    #[test]
+    fn rule1_rejects_a_fold_beyond_sixty_degrees() {
+        // 0.8 out of plane and 0.4 up: the new triangle's normal tilts ~63°.
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(0.5, 0.4, 0.8), UP)
+                .is_none()
+        );
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(0.5, 0.8, 0.4), UP)
+                .is_some()
+        );
+    }
+
+    #[test]
+    fn rule2_rejects_too_close_and_too_far() {
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(0.5, 0.3, 0.0), UP)
+                .is_none()
+        );
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(0.5, 0.34, 0.0), UP)
+                .is_some()
+        );
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(0.5, 3.1, 0.0), UP)
+                .is_none()
+        );
+    }
+
+    #[test]
+    fn rule3_rejects_a_projection_beyond_the_edge() {
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(-0.1, 0.8, 0.0), UP)
+                .is_none()
+        );
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(1.1, 0.8, 0.0), UP)
+                .is_none()
+        );
+        // A right angle (square grids) is not obtuse.
+        assert!(
+            rules()
+                .evaluate(U, V, Vec3::new(0.0, 0.8, 0.0), UP)
+                .is_some()
+        );
+    }
+
+    #[test]
+    fn the_optimum_prefers_the_delaunay_point_then_the_flatter_one() {
+        let r = rules();
+        let near = r.evaluate(U, V, Vec3::new(0.5, 0.6, 0.0), UP).unwrap();
+        let far = r.evaluate(U, V, Vec3::new(0.5, 1.5, 0.0), UP).unwrap();
+        assert!(near.score > far.score);
+        let flat = r.evaluate(U, V, Vec3::new(0.5, 0.8, 0.0), UP).unwrap();
+        let tilted = r
+            .evaluate(U, V, Vec3::new(0.5, 0.8 * 0.8, 0.8 * 0.6), UP)
+            .unwrap();
+        assert!(flat.score > tilted.score);
+    }
+}

@@ -1,0 +1,123 @@
+//! Seed triangles: the paper's extreme-point seed, and re-seeding when a front is exhausted.
+//!
+//! Candidates for P1 are visited in the paper's order — largest x, ties by largest y, then z —
+//! skipping points already meshed or merged. P2 is the nearest free neighbour of P1 (the next
+//! nearest when no P3 fits), P3 the free point of both neighbourhoods minimising |P1P3| + |P2P3|
+//! that passes rules 2 and 3 against the edge P1P2 and the intersection guard.
+//!
+//! Orientation. The first seed sits on the convex hull, so "outward" is away from its
+//! neighbours' centroid. A later seed takes the orientation of the nearest meshed neighbour's
+//! triangle when there is one (so two fronts that meet agree and can be glued), and the same
+//! centroid rule otherwise. Closed components are re-checked by signed volume at the end.
+
+use crate::front::{Builder, PatchLimits};
+use crate::mesh::NONE;
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// Points in the paper's seed order.
+pub(crate) fn seed_order(pos: &[Vec3]) -> Vec<u32> {
+    let mut order: Vec<u32> = (0..pos.len() as u32).collect();
+    order.par_sort_unstable_by(|&a, &b| {
+        let (p, q) = (pos[a as usize], pos[b as usize]);
+        q.x.total_cmp(&p.x)
+            .then(q.y.total_cmp(&p.y))
+            .then(q.z.total_cmp(&p.z))
+            .then(a.cmp(&b))
+    });
+    order
+}
+
+/// Tries to start a front at `p1`; adds the seed triangle and returns true on success.
+pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
+    let free = |b: &Builder, i: u32| b.alive[i as usize] && !b.mesh.in_mesh(i);
+    if !free(b, p1) || covered(b, p1) {
+        return false;
+    }
+    let limits = PatchLimits {
+        cos_fold: -1.0,
+        max_secondary_angle: std::f32::consts::PI,
+    };
+    let pos = b.pos;
+    let a = pos[p1 as usize];
+    let p2s: Vec<u32> = b
+        .nbrs
+        .of(p1)
+        .iter()
+        .copied()
+        .filter(|&j| free(b, j))
+        .collect();
+    for &p2 in &p2s {
+        let bpos = pos[p2 as usize];
+        let e = bpos - a;
+        let len2 = e.length_squared();
+        if len2 <= 0.0 {
+            continue;
+        }
+        let mut third: Vec<(f32, u32)> = Vec::new();
+        for &c in b.nbrs.of(p1).iter().chain(b.nbrs.of(p2).iter()) {
+            if c == p1 || c == p2 || !free(b, c) || third.iter().any(|t| t.1 == c) {
+                continue;
+            }
+            let pc = pos[c as usize];
+            let t = (pc - a).dot(e) / len2;
+            if !(-1e-5..=1.0 + 1e-5).contains(&t) {
+                continue;
+            }
+            let h2 = ((pc - a) - e * t).length_squared();
+            let (lo, hi) = (b.rules.min_height, b.rules.max_height);
+            if h2 < lo * lo * len2 || h2 > hi * hi * len2 {
+                continue;
+            }
+            third.push((pc.distance(a) + pc.distance(bpos), c));
+        }
+        third.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        for &(_, p3) in third.iter().take(4) {
+            let tri = orient(b, [p1, p2, p3]);
+            if b.patch_is_valid(&[tri], limits) {
+                b.add_patch(&[tri]);
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// A point whose nearest neighbours include a closed-fan (interior) vertex lies on a surface
+/// already meshed around it, not in an unreached region: a seed there would float as a
+/// separate sliver over the mesh.
+fn covered(b: &Builder, p: u32) -> bool {
+    let row = b.nbrs.of(p);
+    row[..row.len().min((b.nbrs.k / 4).max(3))]
+        .iter()
+        .any(|&w| b.mesh.is_interior(w))
+}
+
+fn orient(b: &Builder, t: [u32; 3]) -> [u32; 3] {
+    let p = t.map(|i| b.pos[i as usize]);
+    let n = (p[1] - p[0]).cross(p[2] - p[0]);
+    // The nearest meshed neighbour's first triangle, if any.
+    let meshed = t
+        .iter()
+        .flat_map(|&v| b.nbrs.of(v).iter().copied())
+        .find(|&w| b.mesh.in_mesh(w));
+    let reference = match meshed.and_then(|w| b.mesh.triangles_at(w).next()) {
+        Some(tri) if tri != NONE => b.mesh.normals[tri as usize],
+        _ => {
+            let row = b.nbrs.of(t[0]);
+            let centroid = row.iter().fold(Vec3::ZERO, |s, &j| s + b.pos[j as usize])
+                / row.len().max(1) as f32;
+            let out = p[0] - centroid;
+            if out.length_squared() > 0.0 {
+                out
+            } else {
+                Vec3::X
+            }
+        }
+    };
+    if n.dot(reference) < 0.0 {
+        [t[0], t[2], t[1]]
+    } else {
+        t
+    }
+}

@@ -36,6 +36,10 @@ pub(crate) struct PatchLimits {
     pub cos_fold: f32,
     /// Largest angle allowed in the triangles after the first (radians).
     pub max_secondary_angle: f32,
+    /// Whether a front vertex under the patch refuses it, as a free point always does. The
+    /// growth needs it (a triangle over another part of the front is a second layer); a hole's
+    /// closing triangles may lie over the front vertices of a neighbouring hole.
+    pub guard_front_points: bool,
 }
 
 /// Counters of what the growth did and why edges were refused (for tuning and `--stats`).
@@ -116,7 +120,10 @@ impl<'a> Builder<'a> {
             self.stats.refused_fold += 1;
             return false;
         }
-        if patch.iter().any(|t| self.covers_a_point(*t)) {
+        if patch
+            .iter()
+            .any(|t| self.covers_a_point(*t, limits.guard_front_points))
+        {
             self.stats.refused_covering += 1;
             return false;
         }
@@ -173,10 +180,13 @@ impl<'a> Builder<'a> {
 
     /// The free angle at front vertex `p`: from its outgoing front edge counter-clockwise to its
     /// incoming one, around its mean normal (2π minus the angle its fan covers, on a flat fan).
-    fn free_angle(&self, p: u32) -> f32 {
+    pub(crate) fn free_angle(&self, p: u32) -> f32 {
         let axis = self.vertex_normal(p);
         let at = self.pos[p as usize];
         let (next, prev) = (self.mesh.next[p as usize], self.mesh.prev[p as usize]);
+        if next == NONE || prev == NONE {
+            return 0.0;
+        }
         crate::geometry::ccw_angle(
             self.pos[next as usize] - at,
             self.pos[prev as usize] - at,
@@ -295,7 +305,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn enqueue(&mut self, u: u32) {
+    pub(crate) fn enqueue(&mut self, u: u32) {
         if !self.queued[u as usize] {
             self.queued[u as usize] = true;
             self.queue.push_back(u);
@@ -306,6 +316,7 @@ impl<'a> Builder<'a> {
         PatchLimits {
             cos_fold: self.rules.cos_max_normal,
             max_secondary_angle: MAX_EAR_ANGLE_DEG.to_radians(),
+            guard_front_points: true,
         }
     }
 
@@ -383,7 +394,7 @@ impl<'a> Builder<'a> {
     /// Whether the triangle (u, v, c) would lie over a point of the neighbourhood that is not
     /// yet interior: such a point (too close to the edge for rule 2, say) could never be reached
     /// again once covered, so the edge waits for another move instead.
-    fn covers_a_point(&self, t: [u32; 3]) -> bool {
+    fn covers_a_point(&self, t: [u32; 3], front_too: bool) -> bool {
         let [u, v, c] = t;
         let [a, b, d] = t.map(|i| self.pos[i as usize]);
         let normal = crate::geometry::triangle_normal(a, b, d);
@@ -409,7 +420,11 @@ impl<'a> Builder<'a> {
                     && x != v
                     && x != c
                     && self.alive[x as usize]
-                    && !self.mesh.is_interior(x)
+                    && (if front_too {
+                        !self.mesh.is_interior(x)
+                    } else {
+                        !self.mesh.in_mesh(x)
+                    })
                     && inside(self.pos[x as usize])
             })
     }

@@ -54,11 +54,190 @@ pub(crate) fn close_holes(
         if i % 64 == 0 {
             rep.tick(Stage::Holes, i as f32 / count as f32)?;
         }
-        if lp.len() <= max_edges.max(3) && (fill_around_a_point(b, &lp) || close_loop(b, lp)) {
+        if lp.len() > max_edges.max(3) || lp.iter().any(|&v| !b.mesh.on_front(v)) {
+            continue; // too long, or already changed by the repair of a neighbouring loop
+        }
+        if fill(b, &lp) || repair_and_fill(b, &lp, max_edges, rep)? {
             closed += 1;
         }
     }
     Ok(closed)
+}
+
+/// The fillers in order: the fan from an enclosed point, the whole-loop triangulation, ears.
+fn fill(b: &mut Builder, lp: &[u32]) -> bool {
+    fill_around_a_point(b, lp) || triangulate_loop(b, lp) || close_loop(b, lp.to_vec())
+}
+
+/// Free angle (degrees) above which a loop vertex is a spike: a sliver poking into the hole,
+/// left where two parts of the front met, that no filler can get around.
+const SPIKE_ANGLE_DEG: f32 = 200.0;
+
+/// A loop no filler could close: remove the spike triangles at its reflex vertices, let the
+/// front regrow there under the relaxed rules (points the spikes freed get meshed again), then
+/// fill the loops that remain around it.
+fn repair_and_fill(
+    b: &mut Builder,
+    lp: &[u32],
+    max_edges: usize,
+    rep: &mut Reporter,
+) -> Result<bool, Error> {
+    let spike = SPIKE_ANGLE_DEG.to_radians();
+    let mut doomed: Vec<u32> = lp
+        .iter()
+        .filter(|&&v| b.mesh.on_front(v) && b.free_angle(v) > spike)
+        .flat_map(|&v| b.mesh.triangles_at(v).collect::<Vec<_>>())
+        .collect();
+    // And the ring of triangles along the loop: a sliver loop (three nearly collinear vertices,
+    // a zig-zag) closes well once the triangles across its edges are redone with it.
+    doomed.extend(
+        lp.iter()
+            .filter(|&&v| b.mesh.on_front(v))
+            .map(|&v| b.mesh.front_tri[v as usize]),
+    );
+    doomed.sort_unstable();
+    doomed.dedup();
+    let mut touched: Vec<u32> = lp.to_vec();
+    let mut removed = false;
+    // At most one point may be freed: the fan around a point re-meshes one, not two.
+    let mut freed = 0;
+    for t in doomed {
+        let tri = b.mesh.tris[t as usize];
+        if tri[0] == NONE {
+            continue;
+        }
+        let frees = tri
+            .iter()
+            .filter(|&&v| b.mesh.triangles_at(v).take(2).count() == 1)
+            .count();
+        if freed + frees > 1 {
+            continue;
+        }
+        if b.mesh.remove_triangle(t) {
+            freed += frees;
+            removed = true;
+            touched.extend_from_slice(&tri);
+        }
+    }
+    if !removed {
+        return Ok(false);
+    }
+    let strict = b.rules;
+    b.rules = strict.relaxed();
+    for &v in &touched {
+        if b.mesh.on_front(v) {
+            b.enqueue(v);
+        }
+    }
+    b.grow(rep, 0, b.pos.len())?;
+    b.rules = strict;
+    // Fill what is left around the repaired place.
+    let mut all_closed = true;
+    for &v in &touched {
+        if !b.mesh.on_front(v) {
+            continue;
+        }
+        let mut lp = vec![v];
+        let mut x = b.mesh.next[v as usize];
+        while x != v && x != NONE && lp.len() <= max_edges {
+            lp.push(x);
+            x = b.mesh.next[x as usize];
+        }
+        if x == v && lp.len() <= max_edges && !fill(b, &lp) {
+            all_closed = false;
+        }
+        if lp.len() > max_edges {
+            all_closed = false;
+        }
+    }
+    Ok(all_closed)
+}
+
+/// Longest new edge of a hole triangulation, as a multiple of the loop's mean edge length.
+/// A gap in the sampling closes with short diagonals; the loop around a real opening (a cut-out,
+/// the rim of a half sphere) cannot be triangulated without long ones, so it stays open.
+const MAX_DIAGONAL_RATIO: f32 = 2.5;
+
+/// The best triangulation of the whole loop at once, by dynamic programming over its polygon
+/// (O(L³) for L ≤ `max_hole_edges`): it maximises the smallest angle, never uses an edge the
+/// mesh already has, never folds a triangle against the loop's mean normal by more than the
+/// hole fold limit, and never needs a diagonal over `MAX_DIAGONAL_RATIO` × the mean edge. Unlike
+/// ear clipping it reaches triangulations whose every first ear is a sliver (zig-zag loops with
+/// a reflex vertex, common where two parts of the front met).
+fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
+    let n = lp.len();
+    if n < 4 {
+        return false;
+    }
+    let p: Vec<glam::Vec3> = lp.iter().map(|&v| b.pos[v as usize]).collect();
+    let mean_edge = (0..n).map(|i| p[i].distance(p[(i + 1) % n])).sum::<f32>() / n as f32;
+    let max_edge = MAX_DIAGONAL_RATIO * mean_edge;
+    // Newell's normal of the loop polygon.
+    let mut normal = glam::Vec3::ZERO;
+    for i in 0..n {
+        let (a, c) = (p[i], p[(i + 1) % n]);
+        normal += glam::Vec3::new(
+            (a.y - c.y) * (a.z + c.z),
+            (a.z - c.z) * (a.x + c.x),
+            (a.x - c.x) * (a.y + c.y),
+        );
+    }
+    let normal = normal.normalize_or_zero();
+    if normal == glam::Vec3::ZERO {
+        return false;
+    }
+    let cos_fold = MAX_HOLE_FOLD_DEG.to_radians().cos();
+    let diagonal_ok = |i: usize, j: usize| -> bool {
+        (j == i + 1 || (i == 0 && j == n - 1))
+            || (p[i].distance(p[j]) <= max_edge && !b.mesh.edge_exists(lp[i], lp[j]))
+    };
+    let quality = |i: usize, k: usize, j: usize| -> f32 {
+        let t = crate::geometry::triangle_normal(p[i], p[k], p[j]);
+        if t.dot(normal) < cos_fold {
+            return f32::NEG_INFINITY;
+        }
+        min_max_angle(p[i], p[k], p[j]).0
+    };
+    // best[i][j]: the best smallest angle triangulating the sub-polygon i..=j; split[i][j]: its apex.
+    let mut best = vec![vec![f32::INFINITY; n]; n];
+    let mut split = vec![vec![usize::MAX; n]; n];
+    for len in 2..n {
+        for i in 0..n - len {
+            let j = i + len;
+            let mut cell = f32::NEG_INFINITY;
+            if diagonal_ok(i, j) {
+                let row = best[i].clone();
+                for (k, &left) in row.iter().enumerate().take(j).skip(i + 1) {
+                    let q = quality(i, k, j).min(left).min(best[k][j]);
+                    if q > cell {
+                        cell = q;
+                        split[i][j] = k;
+                    }
+                }
+            }
+            best[i][j] = cell;
+        }
+    }
+    if best[0][n - 1].is_nan() || best[0][n - 1] <= 0.0 {
+        return false;
+    }
+    let mut patch = Vec::with_capacity(n - 2);
+    let mut stack = vec![(0usize, n - 1)];
+    while let Some((i, j)) = stack.pop() {
+        if j <= i + 1 {
+            continue;
+        }
+        let k = split[i][j];
+        patch.push([lp[i], lp[k], lp[j]]);
+        stack.push((i, k));
+        stack.push((k, j));
+    }
+    if b.patch_is_valid(&patch, hole_limits()) {
+        b.add_patch(&patch);
+        true
+    } else {
+        false
+    }
 }
 
 /// A hole the front closed around a point it could not use (too close to an edge for rule 2)
@@ -93,6 +272,7 @@ fn hole_limits() -> PatchLimits {
     PatchLimits {
         cos_fold: MAX_HOLE_FOLD_DEG.to_radians().cos(),
         max_secondary_angle: std::f32::consts::PI,
+        guard_front_points: false,
     }
 }
 

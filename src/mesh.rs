@@ -212,6 +212,71 @@ impl Mesh {
     }
 }
 
+impl Mesh {
+    /// Removes triangle `t` if every vertex keeps a single fan (a vertex in the middle of its
+    /// fan's boundary would split into a bowtie); returns whether it did. Removed triangles stay
+    /// in `tris` as `[NONE; 3]` so indices stay valid; `live_triangles` drops them.
+    pub(crate) fn remove_triangle(&mut self, t: u32) -> bool {
+        let tri = self.tris[t as usize];
+        if tri[0] == NONE {
+            return false;
+        }
+        for &x in &tri {
+            let fan = self.triangles_at(x).take(2).count();
+            let borders_front = self.on_front(x)
+                && (self.front_tri[x as usize] == t
+                    || self.front_tri[self.prev[x as usize] as usize] == t);
+            if fan > 1 && self.on_front(x) && !borders_front {
+                return false;
+            }
+        }
+        // Front edges the triangle owned disappear; its interior edges become front edges.
+        let mut opened = Vec::with_capacity(3);
+        for i in 0..3 {
+            let (a, b) = (tri[i], tri[(i + 1) % 3]);
+            if self.next[b as usize] == a && self.front_tri[b as usize] == t {
+                self.next[b as usize] = NONE;
+                self.prev[a as usize] = NONE;
+                self.front_tri[b as usize] = NONE;
+            } else {
+                let other = self
+                    .triangles_at(a)
+                    .find(|&s| s != t && has_half_edge(&self.tris[s as usize], b, a))
+                    .unwrap_or(NONE);
+                opened.push((a, b, other));
+            }
+        }
+        for (a, b, other) in opened {
+            self.next[a as usize] = b;
+            self.prev[b as usize] = a;
+            self.front_tri[a as usize] = other;
+        }
+        for (i, &x) in tri.iter().enumerate() {
+            let corner = 3 * t + i as u32;
+            let mut at = self.first_corner[x as usize];
+            if at == corner {
+                self.first_corner[x as usize] = self.corner_next[corner as usize];
+            } else {
+                while at != NONE {
+                    let nx = self.corner_next[at as usize];
+                    if nx == corner {
+                        self.corner_next[at as usize] = self.corner_next[corner as usize];
+                        break;
+                    }
+                    at = nx;
+                }
+            }
+        }
+        self.tris[t as usize] = [NONE; 3];
+        true
+    }
+
+    /// The triangles that were not removed.
+    pub(crate) fn live_triangles(&self) -> Vec<[u32; 3]> {
+        self.tris.iter().copied().filter(|t| t[0] != NONE).collect()
+    }
+}
+
 pub(crate) fn has_half_edge(t: &[u32; 3], x: u32, y: u32) -> bool {
     (t[0] == x && t[1] == y) || (t[1] == x && t[2] == y) || (t[2] == x && t[0] == y)
 }
@@ -264,6 +329,17 @@ mod tests {
         assert!(m.check_patch(&[[1, 0, 3]]).is_some());
         m.apply_patch(&[[1, 0, 3]], &p);
         assert!((0..4).all(|v| !m.on_front(v)));
+    }
+
+    #[test]
+    fn removing_a_triangle_reopens_its_edges_and_frees_lonely_vertices() {
+        let (p, mut m) = square();
+        m.apply_patch(&[[0, 2, 3]], &p);
+        assert!(m.remove_triangle(1));
+        assert!(!m.in_mesh(3));
+        assert_eq!((m.next[0], m.next[2], m.next[1]), (2, 1, 0));
+        assert_eq!(m.live_triangles(), vec![[0, 1, 2]]);
+        assert!(m.check_patch(&[[0, 2, 3]]).is_some());
     }
 
     #[test]

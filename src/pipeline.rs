@@ -174,7 +174,7 @@ fn run_stages(
     rep.force(Stage::Finish, 0.0)?;
     let boundary_loops = holes::front_loops(&b).len();
     let on_front: Vec<bool> = (0..pos.len() as u32).map(|v| b.mesh.on_front(v)).collect();
-    let mut tris = std::mem::take(&mut b.mesh.tris);
+    let mut tris = b.mesh.live_triangles();
     rep.tick(Stage::Finish, 0.2)?;
     let components = orient_closed_components(&pos, &mut tris, &on_front);
     rep.tick(Stage::Finish, 0.5)?;

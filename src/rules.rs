@@ -50,12 +50,13 @@ impl Rules {
     }
 
     /// The rules of the second pass over edges the strict pass left open: the distance band
-    /// widened by 2× on both sides (the paper's 1/3..3 cannot mesh a sampling whose spacing is
-    /// anisotropic by more than 3:1, like the rings near the poles of a latitude–longitude grid),
-    /// folds and obtuse projections still refused.
+    /// widened to [k1/4, 2·k2] (the paper's 1/3..3 cannot mesh a sampling whose spacing is
+    /// anisotropic by more than 3:1, like the rings near the poles of a latitude–longitude grid,
+    /// where the fan around the pole has height/edge ratios of 0.3 and 3.2), folds and obtuse
+    /// projections still refused.
     pub(crate) fn relaxed(self) -> Rules {
         Rules {
-            min_height: self.min_height * 0.5,
+            min_height: self.min_height * 0.25,
             max_height: self.max_height * 2.0,
             ..self
         }

@@ -37,6 +37,7 @@ pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
     let limits = PatchLimits {
         cos_fold: -1.0,
         max_secondary_angle: std::f32::consts::PI,
+        guard_front_points: true,
     };
     let pos = b.pos;
     let a = pos[p1 as usize];

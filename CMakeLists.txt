@@ -166,3 +166,5 @@ if(LOT_BUILD_TESTS)
                    "${CMAKE_CURRENT_BINARY_DIR}/consumer-test")
   set_tests_properties(consumer_installed PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: all passed")
 endif()
+add_subdirectory(plugins/python)  # the ctypes binding and the Blender/FreeCAD add-ons: tests only, under LOT_BUILD_TESTS
+add_subdirectory(plugins/meshlab)  # the MeshLab 2020.09 plugin; guarded inside by LOT_BUILD_MESHLAB_PLUGIN (AUTO: skips loudly without install-deps.sh)

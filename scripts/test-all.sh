@@ -2,7 +2,8 @@
 # Every test of lot, on a fresh Debian bookworm machine: installs what it needs (Debian packages
 # via apt-get, nothing by hand), then runs the formatting and lint gates, the Rust tests (unit,
 # property, real clouds, CLI, C ABI from C) and the CMake/ctest suite (C/C++ tests, valgrind,
-# the OpenMesh harness on every cloud of ../shared/data, the installed package).
+# the OpenMesh harness on every cloud of ../shared/data, the installed package, and the
+# MeshLab, Blender and FreeCAD plugins run headless in the real applications).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -31,5 +32,8 @@ echo "== cargo clippy"
 cargo clippy --all-targets --release -- -D warnings
 echo "== cargo test"
 cargo test --release
+echo "== plugin hosts (Debian's Blender, FreeCAD, MeshLab and its headers)"
+plugins/install-deps-blender-freecad.sh
+plugins/meshlab/install-deps.sh
 echo "== cmake + ctest"
 CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$root/target} scripts/test-cmake.sh

@@ -23,6 +23,9 @@ const MAX_EAR_ANGLE_DEG: f32 = 150.0;
 pub(crate) const EAR_ANGLE_DEG: f32 = 80.0;
 /// The same in the relaxed pass, which closes the notches the strict pass left.
 pub(crate) const RELAXED_EAR_ANGLE_DEG: f32 = 130.0;
+/// How far (in patch diameters, beyond the patch) the intersection guard looks for mesh
+/// vertices whose triangles could meet a new patch.
+const REACH_IN_PATCH_DIAMETERS: f32 = 2.0;
 /// Fold allowed between an ear and its two neighbours.
 const MAX_EAR_FOLD_DEG: f32 = 90.0;
 /// How many of the best-scored candidates of an edge are tried against topology and the
@@ -40,6 +43,18 @@ pub(crate) struct PatchLimits {
     /// growth needs it (a triangle over another part of the front is a second layer); a hole's
     /// closing triangles may lie over the front vertices of a neighbouring hole.
     pub guard_front_points: bool,
+    /// Whether points under the patch refuse it at all (only a 3-edge hole's closing triangle
+    /// goes without).
+    pub guard_points: bool,
+    /// Whether the intersection guard also looks one ring of triangles further: hole
+    /// triangles span a loop, wider than the neighbourhoods of their own vertices.
+    pub wide_guard: bool,
+}
+
+#[derive(Clone, Copy)]
+enum Pass {
+    Relaxed,
+    Crease,
 }
 
 /// Counters of what the growth did and why edges were refused (for tuning and `--stats`).
@@ -56,6 +71,10 @@ pub(crate) struct GrowthStats {
 
 pub(crate) struct Builder<'a> {
     pub stats: GrowthStats,
+    /// The mesh triangle the intersection guard last found in the way (for hole repair).
+    pub last_blocker: u32,
+    /// Front vertices whose edge found no valid move since the last pass started.
+    dead: Vec<u32>,
     /// Free angle under which a front vertex is closed by its ear before anything else.
     pub ear_angle: f32,
     pub pos: &'a [Vec3],
@@ -83,6 +102,8 @@ impl<'a> Builder<'a> {
         let n = pos.len();
         Builder {
             stats: GrowthStats::default(),
+            last_blocker: NONE,
+            dead: Vec::new(),
             ear_angle: EAR_ANGLE_DEG.to_radians(),
             pos,
             nbrs,
@@ -120,14 +141,15 @@ impl<'a> Builder<'a> {
             self.stats.refused_fold += 1;
             return false;
         }
-        if patch
-            .iter()
-            .any(|t| self.covers_a_point(*t, limits.guard_front_points))
+        if limits.guard_points
+            && patch
+                .iter()
+                .any(|t| self.covers_a_point(*t, limits.guard_front_points))
         {
             self.stats.refused_covering += 1;
             return false;
         }
-        if self.patch_intersects(patch) {
+        if self.patch_intersects(patch, limits.wide_guard) {
             self.stats.refused_intersection += 1;
             return false;
         }
@@ -236,7 +258,21 @@ impl<'a> Builder<'a> {
 
     /// Tests the patch against mesh triangles incident to the mesh vertices among the
     /// neighbourhoods of its vertices.
-    fn patch_intersects(&mut self, patch: &[[u32; 3]]) -> bool {
+    fn patch_intersects(&mut self, patch: &[[u32; 3]], wide: bool) -> bool {
+        // The patch against itself: a fan or a loop triangulation over a twisted loop can
+        // cross itself.
+        for (i, a) in patch.iter().enumerate() {
+            for b in &patch[i + 1..] {
+                let shared = crate::geometry::shared_corners(a, b);
+                let (pa, pb) = (
+                    a.map(|v| self.pos[v as usize]),
+                    b.map(|v| self.pos[v as usize]),
+                );
+                if triangles_intersect(pa, pb, &shared) {
+                    return true;
+                }
+            }
+        }
         let stamp = self.next_stamp();
         if self.tstamp.len() < self.mesh.tris.len() {
             self.tstamp.resize(self.mesh.tris.len(), 0);
@@ -253,6 +289,11 @@ impl<'a> Builder<'a> {
         }
         let centre = (lo + hi) * 0.5;
         let radius = (hi - lo).length() * 0.5;
+        // A mesh triangle that reaches the patch has a vertex within the patch radius plus its
+        // own longest edge; the growth keeps neighbouring triangles within a few times the
+        // patch's size, so vertices beyond `reach` carry no triangle that could meet it.
+        let reach = radius * (1.0 + 2.0 * REACH_IN_PATCH_DIAMETERS);
+        let reach2 = reach * reach;
         for t in patch {
             for &v in t {
                 let row = self.nbrs.of(v);
@@ -261,10 +302,26 @@ impl<'a> Builder<'a> {
                         continue;
                     }
                     self.vstamp[w as usize] = stamp;
+                    if self.pos[w as usize].distance_squared(centre) > reach2 {
+                        continue;
+                    }
                     for tri in self.mesh.triangles_at(w) {
                         if self.tstamp[tri as usize] != stamp {
                             self.tstamp[tri as usize] = stamp;
                             self.near.push(tri);
+                        }
+                    }
+                }
+            }
+        }
+        if wide {
+            let ring: Vec<u32> = self.near.clone();
+            for tri in ring {
+                for v in self.mesh.tris[tri as usize] {
+                    for t in self.mesh.triangles_at(v) {
+                        if self.tstamp[t as usize] != stamp {
+                            self.tstamp[t as usize] = stamp;
+                            self.near.push(t);
                         }
                     }
                 }
@@ -282,6 +339,7 @@ impl<'a> Builder<'a> {
                 let shared = crate::geometry::shared_corners(t, &other);
                 let p = t.map(|v| self.pos[v as usize]);
                 if triangles_intersect(p, q, &shared) {
+                    self.last_blocker = tri;
                     return true;
                 }
             }
@@ -317,6 +375,8 @@ impl<'a> Builder<'a> {
             cos_fold: self.rules.cos_max_normal,
             max_secondary_angle: MAX_EAR_ANGLE_DEG.to_radians(),
             guard_front_points: true,
+            guard_points: true,
+            wide_guard: false,
         }
     }
 
@@ -330,8 +390,8 @@ impl<'a> Builder<'a> {
         let mut pops = 0usize;
         while let Some(u) = self.queue.pop_front() {
             self.queued[u as usize] = false;
-            if self.mesh.on_front(u) {
-                self.expand(u);
+            if self.mesh.on_front(u) && !self.expand(u) {
+                self.dead.push(u);
             }
             pops += 1;
             if pops % 256 == 0 {
@@ -492,12 +552,35 @@ impl<'a> Builder<'a> {
         None
     }
 
-    /// Queues every front edge (after seeding or before a final sweep).
-    pub(crate) fn enqueue_all_front(&mut self) {
-        for u in 0..self.pos.len() as u32 {
-            if self.mesh.on_front(u) {
-                self.enqueue(u);
+    /// Grows the current front to exhaustion in three passes: the paper's rules, then the
+    /// relaxed distance band over the edges the first pass left, then the crease rules over
+    /// what is still open. Each pass revisits only the dead edges of the one before, so the
+    /// cost stays proportional to the triangles made, however many seeds there are.
+    pub(crate) fn grow_all_passes(
+        &mut self,
+        reporter: &mut Reporter,
+        total: usize,
+    ) -> Result<(), Error> {
+        let strict = self.rules;
+        let strict_ears = self.ear_angle;
+        self.dead.clear();
+        self.grow(reporter, 0, total)?;
+        for pass in [Pass::Relaxed, Pass::Crease] {
+            self.rules = match pass {
+                Pass::Relaxed => strict.relaxed(),
+                Pass::Crease => strict.crease(),
+            };
+            self.ear_angle = RELAXED_EAR_ANGLE_DEG.to_radians();
+            for u in std::mem::take(&mut self.dead) {
+                if self.mesh.on_front(u) {
+                    self.enqueue(u);
+                }
             }
+            self.grow(reporter, 0, total)?;
         }
+        self.dead.clear();
+        self.rules = strict;
+        self.ear_angle = strict_ears;
+        Ok(())
     }
 }

@@ -57,6 +57,7 @@ pub(crate) fn close_holes(
         if lp.len() > max_edges.max(3) || lp.iter().any(|&v| !b.mesh.on_front(v)) {
             continue; // too long, or already changed by the repair of a neighbouring loop
         }
+        b.last_blocker = NONE;
         if fill(b, &lp) || repair_and_fill(b, &lp, max_edges, rep)? {
             closed += 1;
         }
@@ -83,6 +84,7 @@ fn repair_and_fill(
     rep: &mut Reporter,
 ) -> Result<bool, Error> {
     let spike = SPIKE_ANGLE_DEG.to_radians();
+    let mut touched_extra: Vec<u32> = Vec::new();
     let mut doomed: Vec<u32> = lp
         .iter()
         .filter(|&&v| b.mesh.on_front(v) && b.free_angle(v) > spike)
@@ -95,9 +97,15 @@ fn repair_and_fill(
             .filter(|&&v| b.mesh.on_front(v))
             .map(|&v| b.mesh.front_tri[v as usize]),
     );
+    // And the triangle that stood in the way of the fillers: a flap over the hole.
+    if b.last_blocker != NONE && b.mesh.tris[b.last_blocker as usize][0] != NONE {
+        doomed.push(b.last_blocker);
+        touched_extra = b.mesh.tris[b.last_blocker as usize].to_vec();
+    }
     doomed.sort_unstable();
     doomed.dedup();
     let mut touched: Vec<u32> = lp.to_vec();
+    touched.extend(touched_extra.iter().copied().filter(|&v| v != NONE));
     let mut removed = false;
     // At most one point may be freed: the fan around a point re-meshes one, not two.
     let mut freed = 0;
@@ -122,15 +130,12 @@ fn repair_and_fill(
     if !removed {
         return Ok(false);
     }
-    let strict = b.rules;
-    b.rules = strict.relaxed();
     for &v in &touched {
         if b.mesh.on_front(v) {
             b.enqueue(v);
         }
     }
-    b.grow(rep, 0, b.pos.len())?;
-    b.rules = strict;
+    b.grow_all_passes(rep, b.pos.len())?;
     // Fill what is left around the repaired place.
     let mut all_closed = true;
     for &v in &touched {
@@ -273,14 +278,28 @@ fn hole_limits() -> PatchLimits {
         cos_fold: MAX_HOLE_FOLD_DEG.to_radians().cos(),
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
+        guard_points: true,
+        wide_guard: true,
     }
 }
 
 fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
     let limits = hole_limits();
     let max_angle = MAX_HOLE_ANGLE_DEG.to_radians();
+    let n0 = lp.len();
+    let mean_edge = (0..n0)
+        .map(|i| b.pos[lp[i] as usize].distance(b.pos[lp[(i + 1) % n0] as usize]))
+        .sum::<f32>()
+        / n0 as f32;
+    let max_edge = MAX_DIAGONAL_RATIO * mean_edge;
     while lp.len() >= 3 {
         if lp.len() == 3 {
+            // A 3-edge loop has only this triangle to close it: it may lie over a point the
+            // front left out (reported unused) rather than leave a hole.
+            let limits = PatchLimits {
+                guard_points: false,
+                ..limits
+            };
             let t = [lp[0], lp[1], lp[2]];
             return b.patch_is_valid(&[t], limits) && {
                 b.add_patch(&[t]);
@@ -293,7 +312,7 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
                 let t = [lp[(i + len - 1) % len], lp[i], lp[(i + 1) % len]];
                 let p = t.map(|v| b.pos[v as usize]);
                 let (lo, hi) = min_max_angle(p[0], p[1], p[2]);
-                (hi <= max_angle).then_some((lo, i))
+                (hi <= max_angle && p[0].distance(p[2]) <= max_edge).then_some((lo, i))
             })
             .collect();
         ears.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));

@@ -152,23 +152,20 @@ fn run_stages(
         }
         if seed::try_seed(&mut b, p1) {
             seeds += 1;
-            b.grow(&mut rep, 0, alive_count)?;
+            b.grow_all_passes(&mut rep, alive_count)?;
             if !params.reseed {
                 break;
             }
         }
     }
-    // Second pass: reopen every edge the strict rules left on the front, with a wider band.
-    let strict = b.rules;
-    b.rules = strict.relaxed();
-    b.ear_angle = crate::front::RELAXED_EAR_ANGLE_DEG.to_radians();
-    b.enqueue_all_front();
-    b.grow(&mut rep, 0, alive_count)?;
-    b.rules = strict;
     clock.lap(Stage::Growth);
 
     rep.force(Stage::Holes, 0.0)?;
-    let holes_closed = holes::close_holes(&mut b, params.max_hole_edges, &mut rep)?;
+    // Two sweeps: the repair of one loop can leave a neighbour fillable.
+    let mut holes_closed = 0;
+    for _ in 0..2 {
+        holes_closed += holes::close_holes(&mut b, params.max_hole_edges, &mut rep)?;
+    }
     clock.lap(Stage::Holes);
 
     rep.force(Stage::Finish, 0.0)?;

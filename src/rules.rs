@@ -31,7 +31,15 @@ pub(crate) struct Rules {
     pub cos_max_normal: f32,
     pub min_height: f32,
     pub max_height: f32,
+    /// Smallest angle the new triangle may have (radians; 0 in the paper's rules).
+    pub min_angle: f32,
 }
+
+/// Largest fold of the crease pass (degrees): a 90° CAD edge meshed with one triangle on each
+/// face folds by 90°; two sheets of a thin part fold by ~180° and stay apart.
+pub(crate) const CREASE_FOLD_DEG: f32 = 110.0;
+/// Smallest angle of a triangle accepted across a crease (degrees).
+pub(crate) const CREASE_MIN_ANGLE_DEG: f32 = 25.0;
 
 /// A candidate that passed the geometric rules.
 #[derive(Debug, Clone, Copy)]
@@ -46,6 +54,19 @@ impl Rules {
             cos_max_normal: p.max_normal_angle_deg.to_radians().cos(),
             min_height: p.min_edge_distance_ratio,
             max_height: p.max_edge_distance_ratio,
+            min_angle: 0.0,
+        }
+    }
+
+    /// The rules of the crease pass, over edges both earlier passes left open: folds up to
+    /// `CREASE_FOLD_DEG` (the paper's 60° stops the front at every sharp edge of a CAD part),
+    /// paid for with the paper's distance band and a minimum angle, so only a well-shaped
+    /// triangle crosses a crease.
+    pub(crate) fn crease(self) -> Rules {
+        Rules {
+            cos_max_normal: self.cos_max_normal.min(CREASE_FOLD_DEG.to_radians().cos()),
+            min_angle: CREASE_MIN_ANGLE_DEG.to_radians(),
+            ..self
         }
     }
 
@@ -87,6 +108,9 @@ impl Rules {
         let normal = e.cross(cu).normalize_or_zero();
         let cos = normal.dot(n_old);
         if normal == Vec3::ZERO || cos < self.cos_max_normal {
+            return None;
+        }
+        if self.min_angle > 0.0 && crate::geometry::min_max_angle(u, v, c).0 < self.min_angle {
             return None;
         }
         let fold = cos.clamp(-1.0, 1.0).acos();

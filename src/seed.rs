@@ -15,6 +15,9 @@ use crate::mesh::NONE;
 use glam::Vec3;
 use rayon::prelude::*;
 
+/// How many of P1's nearest free neighbours are tried as P2.
+const MAX_P2_TRIES: usize = 3;
+
 /// Points in the paper's seed order.
 pub(crate) fn seed_order(pos: &[Vec3]) -> Vec<u32> {
     let mut order: Vec<u32> = (0..pos.len() as u32).collect();
@@ -38,6 +41,8 @@ pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
         cos_fold: -1.0,
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: true,
+        guard_points: true,
+        wide_guard: false,
     };
     let pos = b.pos;
     let a = pos[p1 as usize];
@@ -48,7 +53,9 @@ pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
         .copied()
         .filter(|&j| free(b, j))
         .collect();
-    for &p2 in &p2s {
+    // The paper moves on to the next P2 when no P3 fits; three tries are plenty where a seed is
+    // possible at all, and keep the cost bounded on clouds with many unusable points.
+    for &p2 in p2s.iter().take(MAX_P2_TRIES) {
         let bpos = pos[p2 as usize];
         let e = bpos - a;
         let len2 = e.length_squared();

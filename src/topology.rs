@@ -190,10 +190,15 @@ fn count_loops(boundary: &mut [(u32, u32)]) -> usize {
 /// (by index), with a uniform grid as broad phase. Meant for tests and reports: it costs about
 /// as much as the triangulation itself.
 pub fn intersecting_pairs(points: &[[f32; 3]], triangles: &[[u32; 3]]) -> usize {
+    intersecting_pair_list(points, triangles).len()
+}
+
+/// The intersecting pairs themselves (indices into `triangles`, smaller first), sorted.
+pub fn intersecting_pair_list(points: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<(u32, u32)> {
     use glam::Vec3;
     use std::collections::HashMap;
     if triangles.is_empty() {
-        return 0;
+        return Vec::new();
     }
     let p = |i: u32| Vec3::from(points[i as usize]);
     let boxes: Vec<(Vec3, Vec3)> = triangles
@@ -242,7 +247,9 @@ pub fn intersecting_pairs(points: &[[f32; 3]], triangles: &[[u32; 3]]) -> usize 
             }
         }
     }
-    pairs.len()
+    let mut list: Vec<(u32, u32)> = pairs.into_iter().collect();
+    list.sort_unstable();
+    list
 }
 
 #[cfg(test)]

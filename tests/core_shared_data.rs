@@ -14,6 +14,7 @@ fn committed(name: &str) -> PathBuf {
 }
 
 fn run(path: &std::path::Path) -> (Vec<[f32; 3]>, lot::Triangulation, lot::topology::MeshReport) {
+    eprintln!("cloud {}", path.display());
     let pts = read_xyz(path);
     let mesh = triangulate(&pts, &Params::default()).expect("triangulates");
     let report = assert_clean(&pts, &mesh);
@@ -38,14 +39,15 @@ fn half_sphere_keeps_exactly_its_one_boundary() {
 }
 
 #[test]
-fn ball_merges_its_seam_and_pole_repeats() {
+fn ball_gives_the_papers_760_triangles_closed_genus_zero() {
     let (_, mesh, report) = run(&committed("ball.ply"));
     // 441 grid points, 382 geometrically distinct (the poles and the seam repeat).
     assert_eq!(mesh.summary.merged_duplicates, 59);
+    assert_eq!(mesh.triangles.len(), 760);
+    assert_eq!(report.boundary_loops, 0);
+    assert_eq!(report.euler_characteristic, 2);
     assert_eq!(report.components, 1);
-    // The paper's 760 triangles need the closed sphere; today a few small loops remain
-    // (issue 7 tracks them), so this asserts the share rather than the count.
-    assert!(mesh.triangles.len() >= 700, "{}", mesh.triangles.len());
+    assert_eq!(mesh.summary.unused_points, 0);
 }
 
 #[test]

@@ -90,11 +90,15 @@ pub(crate) fn load(source: &dyn PointSource) -> Result<Cloud, Error> {
             positions: Vec::new(),
         });
     }
-    let centre = [
-        (lo[0] + hi[0]) * 0.5,
-        (lo[1] + hi[1]) * 0.5,
-        (lo[2] + hi[2]) * 0.5,
-    ];
+    // The per-axis median, not the box centre: with a few far outliers the box centre lands
+    // between them and the cloud, where f32 cannot resolve the cloud any more; the median
+    // stays inside the bulk of the points, which keep full precision.
+    let _ = (lo, hi);
+    let centre = [0, 1, 2].map(|axis| {
+        let mut c: Vec<f64> = (0..n).map(|i| source.point(i)[axis]).collect();
+        let mid = n / 2;
+        *c.select_nth_unstable_by(mid, f64::total_cmp).1
+    });
     let positions = (0..n)
         .into_par_iter()
         .map(|i| {

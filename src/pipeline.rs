@@ -235,7 +235,8 @@ fn run_stages(
     })
 }
 
-/// Whether all live points lie on one line (relative to the cloud's extent).
+/// Whether all live points lie on one line, up to the rounding of their own f32 coordinates
+/// (not a fraction of the extent: one far outlier must not make a sphere "collinear").
 fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
     let live = || pos.iter().zip(alive).filter(|(_, a)| **a).map(|(p, _)| *p);
     let Some(p0) = live().next() else { return true };
@@ -247,10 +248,13 @@ fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
     if len == 0.0 {
         return true;
     }
-    let dir = axis / len;
+    let dir = axis.as_dvec3() / len as f64;
+    let o = p0.as_dvec3();
     live().all(|p| {
-        let d = p - p0;
-        (d - dir * d.dot(dir)).length() <= 1e-6 * len
+        let d = p.as_dvec3() - o;
+        let rounding =
+            16.0 * f32::EPSILON as f64 * (p.length() + p0.length()) as f64 + d.length() * 1e-6;
+        (d - dir * d.dot(dir)).length() <= rounding
     })
 }
 

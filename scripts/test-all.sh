@@ -37,3 +37,5 @@ plugins/install-deps-blender-freecad.sh
 plugins/meshlab/install-deps.sh
 echo "== cmake + ctest"
 CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$root/target} scripts/test-cmake.sh
+echo "== sanitizers (ASan + UBSan build of the C/C++ tests) and valgrind on the C ABI programs"
+CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$root/target} scripts/sanitize.sh

@@ -1,0 +1,40 @@
+//! Regression (issue 4, catalogue): two parallel 4 × 4 jittered grids of spacing 1, 0.5 apart
+//! (closer than the spacing), must be meshed as two sheets; lot 0.1.0 stitches them: 19 of its 25
+//! triangles have vertices on both sheets (30 × 30 grids: 1359 bridging triangles).
+//! The full case is `catalogue_degenerate::two_parallel_sheets_closer_than_the_spacing_are_not_stitched`.
+
+mod common;
+use common::*;
+
+#[test]
+#[ignore = "known bug, issue 7 item 4: sheets closer than the spacing are stitched"]
+fn parallel_sheets_half_a_spacing_apart_are_not_stitched() {
+    for gap in [0.5f32, 0.3, 0.1] {
+        let mut rng = Rng(5);
+        let mut pts = plane(4, 4, &mut rng);
+        let lower = pts.len();
+        pts.extend(
+            plane(4, 4, &mut rng)
+                .into_iter()
+                .map(|[x, y, _]| [x, y, gap]),
+        );
+        let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
+        let report = lot::topology::analyze(pts.len(), &mesh.triangles);
+        assert!(report.is_clean(), "{report:?}");
+        let bridging: Vec<_> = mesh
+            .triangles
+            .iter()
+            .filter(|t| {
+                let low = t.iter().filter(|&&i| (i as usize) < lower).count();
+                low != 0 && low != 3
+            })
+            .collect();
+        assert!(
+            bridging.is_empty(),
+            "gap {gap}: {} of {} triangles join the sheets, e.g. {:?}",
+            bridging.len(),
+            mesh.triangles.len(),
+            &bridging[..bridging.len().min(3)]
+        );
+    }
+}

@@ -92,7 +92,14 @@ fn query(grid: &Grid, positions: &[Vec3], i: u32, best: &mut Best) -> bool {
                     let step = if edge { 1 } else { 2 * r as usize };
                     let mut dz = -r;
                     while dz <= r {
-                        scan([c[0] + dx, c[1] + dy, c[2] + dz], best);
+                        scan(
+                            [
+                                c[0].saturating_add(dx),
+                                c[1].saturating_add(dy),
+                                c[2].saturating_add(dz),
+                            ],
+                            best,
+                        );
                         visited += 1;
                         dz += step as i64;
                     }

@@ -211,9 +211,11 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
             let j = i + len;
             let mut cell = f32::NEG_INFINITY;
             if diagonal_ok(i, j) {
-                let row = best[i].clone();
-                for (k, &left) in row.iter().enumerate().take(j).skip(i + 1) {
-                    let q = quality(i, k, j).min(left).min(best[k][j]);
+                // k indexes two rows of the table (best[i][k] and best[k][j]): a range is clearer
+                // than iterating one row and indexing the other.
+                #[allow(clippy::needless_range_loop)]
+                for k in i + 1..j {
+                    let q = quality(i, k, j).min(best[i][k]).min(best[k][j]);
                     if q > cell {
                         cell = q;
                         split[i][j] = k;

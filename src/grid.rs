@@ -4,7 +4,7 @@
 //! Points are stored sorted by cell, so a cell's points are contiguous and the k-NN search scans
 //! memory in order. The cell size is chosen from the data, not from the bounding box alone:
 //! the cost of a neighbour query is the number of points in the cells it visits, so we aim at a
-//! point-weighted mean occupancy (Σ occupancy² / n) the caller chooses (about k/2 for k-NN). A first guess assumes the points lie on a surface spanning the
+//! point-weighted mean occupancy (Σ occupancy² / n) the caller chooses (about k for k-NN). A first guess assumes the points lie on a surface spanning the
 //! bounding box; up to `MAX_REFINE` counting passes correct it (a volume, a dense cluster inside
 //! a large box).
 
@@ -41,8 +41,10 @@ fn hash(key: u64, mask: u64) -> u64 {
 
 impl Grid {
     /// Builds the grid over `positions` with a cell size chosen from the data so that a cell
-    /// holds about `target` points (see module docs). For k-NN, `target ≈ k/2` lets most
-    /// queries finish in the 27 cells around the point.
+    /// holds about `target` points (see module docs). For k-NN, `target ≈ k` puts the k
+    /// nearest of ~98% of the points of a scanned surface inside the 3×3×3 block of cells
+    /// around their own (measured on igea, 134k and 1M points), which the search gathers once
+    /// per cell.
     pub(crate) fn build(positions: &[Vec3], target: f32) -> Grid {
         let (lo, hi) = bounds(positions);
         let cell = choose_cell_size(positions, lo, hi, target);

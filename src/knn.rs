@@ -6,6 +6,12 @@
 //! grid `COARSEN`× coarser, built once for all such points, so that the cost per point stays
 //! bounded whatever the density contrast. Ties are broken by index, so the lists are the same
 //! for any thread count.
+//!
+//! Most queries are answered from the 3×3×3 block of cells around the point's cell, gathered
+//! once for all the points of that cell (they are consecutive in grid order): each point then
+//! selects its k nearest among the block's points, and the answer is exact when the k-th lies
+//! no farther than the block's wall. Only the points where it does not fall back to the shell
+//! search.
 
 use crate::Error;
 use crate::grid::Grid;
@@ -62,6 +68,101 @@ impl Best {
         let at = self.items.partition_point(|&e| e < (d2, j));
         self.items.insert(at, (d2, j));
     }
+}
+
+/// The points of the 3×3×3 block of cells around one cell, kept while consecutive queries fall
+/// in that cell.
+struct Block {
+    cell: Option<[i64; 3]>,
+    ids: Vec<u32>,
+    pts: Vec<Vec3>,
+    dist: Vec<(f32, u32)>,
+}
+
+/// Per-worker state of the k-NN pass.
+struct Scratch {
+    best: Best,
+    block: Block,
+}
+
+impl Scratch {
+    fn new(k: usize) -> Scratch {
+        Scratch {
+            best: Best {
+                k,
+                items: Vec::with_capacity(k + 1),
+            },
+            block: Block {
+                cell: None,
+                ids: Vec::new(),
+                pts: Vec::new(),
+                dist: Vec::new(),
+            },
+        }
+    }
+}
+
+fn by_distance_then_index(a: &(f32, u32), b: &(f32, u32)) -> std::cmp::Ordering {
+    a.0.total_cmp(&b.0).then(a.1.cmp(&b.1))
+}
+
+/// Answers the query of point `i` from the block around its cell; false when the block cannot
+/// prove the answer exact (then `best` is left for the shell search to fill).
+fn query_in_block(grid: &Grid, positions: &[Vec3], i: u32, scratch: &mut Scratch) -> bool {
+    let p = positions[i as usize];
+    let c = grid.cell_of(p);
+    let block = &mut scratch.block;
+    if block.cell != Some(c) {
+        block.cell = Some(c);
+        block.ids.clear();
+        block.pts.clear();
+        for dx in -1..=1i64 {
+            for dy in -1..=1i64 {
+                for dz in -1..=1i64 {
+                    let cell = [
+                        c[0].saturating_add(dx),
+                        c[1].saturating_add(dy),
+                        c[2].saturating_add(dz),
+                    ];
+                    let run = grid.points_in(cell);
+                    block.ids.extend_from_slice(run);
+                    block.pts.extend(run.iter().map(|&j| positions[j as usize]));
+                }
+            }
+        }
+    }
+    let k = scratch.best.k;
+    if block.ids.len() <= k {
+        return false;
+    }
+    block.dist.clear();
+    block.dist.extend(
+        block
+            .ids
+            .iter()
+            .zip(&block.pts)
+            .filter(|&(&j, _)| j != i)
+            .map(|(&j, q)| (q.distance_squared(p), j)),
+    );
+    if block.dist.len() < k {
+        return false;
+    }
+    block.dist.select_nth_unstable_by(k - 1, by_distance_then_index);
+    let kth = block.dist[k - 1].0;
+    // Every point outside the block is at least one cell plus the distance to the nearest
+    // wall of the point's own cell away.
+    let lo = grid.cell_min(c);
+    let s = grid.cell_size();
+    let wall = (p - lo).min(lo + Vec3::splat(s) - p).min_element().max(0.0);
+    let reach = s + wall;
+    if kth > reach * reach {
+        return false;
+    }
+    let nearest = &mut block.dist[..k];
+    nearest.sort_unstable_by(by_distance_then_index);
+    scratch.best.items.clear();
+    scratch.best.items.extend_from_slice(nearest);
+    true
 }
 
 /// Scans shells around point `i`; returns whether the answer is exact within the budget.
@@ -134,6 +235,7 @@ pub(crate) fn compute(
     let rows_per_block = (n / 100).clamp(1024, 1 << 16);
     let mut pending: Vec<u32> = Vec::new();
     let mut done = 0usize;
+
     for (b, block) in ids.chunks_mut(rows_per_block * k).enumerate() {
         let first = b * rows_per_block;
         let incomplete: Vec<u32> = workers.run(|| {
@@ -141,14 +243,12 @@ pub(crate) fn compute(
                 .par_chunks_mut(k)
                 .enumerate()
                 .map_init(
-                    || Best {
-                        k,
-                        items: Vec::with_capacity(k + 1),
-                    },
-                    |best, (r, row)| {
+                    || Scratch::new(k),
+                    |scratch, (r, row)| {
                         let i = (first + r) as u32;
-                        let exact = query(grid, positions, i, best);
-                        fill(best, row);
+                        let exact = query_in_block(grid, positions, i, scratch)
+                            || query(grid, positions, i, &mut scratch.best);
+                        fill(&scratch.best, row);
                         if exact { NONE } else { i }
                     },
                 )
@@ -220,7 +320,7 @@ mod tests {
     }
 
     fn check(positions: &[Vec3], k: usize) {
-        let mut grid = Grid::build(positions, (k as f32 / 2.0).max(4.0));
+        let mut grid = Grid::build(positions, (k as f32).max(4.0));
         let positions: Vec<Vec3> = grid.order.iter().map(|&i| positions[i as usize]).collect();
         let perm = grid.renumber();
         let positions = &positions[..];

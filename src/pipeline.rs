@@ -101,7 +101,7 @@ fn run_stages(
         .map(|&i| cloud.positions[i as usize])
         .collect();
     drop(cloud);
-    let target = (params.k as f32 / 2.0).max(4.0);
+    let target = (params.k as f32).max(4.0);
     let mut grid = workers.run(|| Grid::build(&spread, target));
     // Internal numbering follows the grid, so neighbours are near in memory too.
     rep.tick(Stage::Grid, 0.6)?;

@@ -23,9 +23,6 @@ const MAX_EAR_ANGLE_DEG: f32 = 150.0;
 pub(crate) const EAR_ANGLE_DEG: f32 = 80.0;
 /// The same in the relaxed pass, which closes the notches the strict pass left.
 pub(crate) const RELAXED_EAR_ANGLE_DEG: f32 = 130.0;
-/// How far (in patch diameters, beyond the patch) the intersection guard looks for mesh
-/// vertices whose triangles could meet a new patch.
-const REACH_IN_PATCH_DIAMETERS: f32 = 2.0;
 /// Fold allowed between an ear and its two neighbours.
 const MAX_EAR_FOLD_DEG: f32 = 90.0;
 /// How many of the best-scored candidates of an edge are tried against topology and the
@@ -73,6 +70,14 @@ pub(crate) struct Builder<'a> {
     pub stats: GrowthStats,
     /// The mesh triangle the intersection guard last found in the way (for hole repair).
     pub last_blocker: u32,
+    /// The point the covering guard last found under a patch.
+    last_covered: u32,
+    /// The point under the last patch refused for covering one, or NONE when the last
+    /// refusal had another cause.
+    covered_refusal: u32,
+    /// The rules a covered point must pass to be used in the move that refused it (see
+    /// `expand`): the strict rules with the relaxed band's lower distance bound.
+    split_rules: Rules,
     /// Front vertices whose edge found no valid move since the last pass started.
     dead: Vec<u32>,
     /// Free angle under which a front vertex is closed by its ear before anything else.
@@ -90,6 +95,7 @@ pub(crate) struct Builder<'a> {
     queued: Vec<bool>,
     scratch: Vec<(f32, u32, Vec3)>,
     near: Vec<u32>,
+    corners: Vec<u32>,
 }
 
 impl<'a> Builder<'a> {
@@ -103,6 +109,12 @@ impl<'a> Builder<'a> {
         Builder {
             stats: GrowthStats::default(),
             last_blocker: NONE,
+            last_covered: NONE,
+            covered_refusal: NONE,
+            split_rules: Rules {
+                min_height: rules.relaxed().min_height,
+                ..rules
+            },
             dead: Vec::new(),
             ear_angle: EAR_ANGLE_DEG.to_radians(),
             pos,
@@ -117,6 +129,7 @@ impl<'a> Builder<'a> {
             queued: vec![false; n],
             scratch: Vec::new(),
             near: Vec::new(),
+            corners: Vec::new(),
         }
     }
 
@@ -133,6 +146,7 @@ impl<'a> Builder<'a> {
     /// Whether a patch is valid: topology, fold angles, shape of the secondary triangles, and no
     /// intersection with the triangles near it.
     pub(crate) fn patch_is_valid(&mut self, patch: &[[u32; 3]], limits: PatchLimits) -> bool {
+        self.covered_refusal = NONE;
         let Some(effect) = self.mesh.check_patch(patch) else {
             self.stats.refused_topology += 1;
             return false;
@@ -141,13 +155,28 @@ impl<'a> Builder<'a> {
             self.stats.refused_fold += 1;
             return false;
         }
-        if limits.guard_points
-            && patch
+        if limits.guard_points {
+            // The point that refused the last patch is likely to refuse the next (the next
+            // candidate of the same edge): it is tried first.
+            let known = self.last_covered;
+            if known != NONE
+                && patch
+                    .iter()
+                    .any(|t| self.point_under(*t, known, limits.guard_front_points))
+            {
+                self.covered_refusal = known;
+                self.stats.refused_covering += 1;
+                return false;
+            }
+            if let Some(x) = patch
                 .iter()
-                .any(|t| self.covers_a_point(*t, limits.guard_front_points))
-        {
-            self.stats.refused_covering += 1;
-            return false;
+                .find_map(|t| self.covered_point(*t, limits.guard_front_points))
+            {
+                self.last_covered = x;
+                self.covered_refusal = x;
+                self.stats.refused_covering += 1;
+                return false;
+            }
         }
         if self.patch_intersects(patch, limits.wide_guard) {
             self.stats.refused_intersection += 1;
@@ -194,10 +223,7 @@ impl<'a> Builder<'a> {
 
     /// The mean normal of the triangles at `p`.
     fn vertex_normal(&self, p: u32) -> Vec3 {
-        let m = &self.mesh;
-        m.triangles_at(p)
-            .fold(Vec3::ZERO, |s, tri| s + m.normals[tri as usize])
-            .normalize_or_zero()
+        self.mesh.vertex_normal(p)
     }
 
     /// The free angle at front vertex `p`: from its outgoing front edge counter-clockwise to its
@@ -278,42 +304,47 @@ impl<'a> Builder<'a> {
             self.tstamp.resize(self.mesh.tris.len(), 0);
         }
         self.near.clear();
-        // Bounding sphere of the patch.
+        // Bounding box and sphere of the patch.
         let mut lo = Vec3::splat(f32::INFINITY);
         let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        let mut corners = std::mem::take(&mut self.corners);
+        corners.clear();
         for t in patch {
             for &v in t {
                 lo = lo.min(self.pos[v as usize]);
                 hi = hi.max(self.pos[v as usize]);
+                if !corners.contains(&v) {
+                    corners.push(v);
+                }
             }
         }
         let centre = (lo + hi) * 0.5;
         let radius = (hi - lo).length() * 0.5;
-        // A mesh triangle that reaches the patch has a vertex within the patch radius plus its
-        // own longest edge; the growth keeps neighbouring triangles within a few times the
-        // patch's size, so vertices beyond `reach` carry no triangle that could meet it.
-        let reach = radius * (1.0 + 2.0 * REACH_IN_PATCH_DIAMETERS);
-        let reach2 = reach * reach;
-        for t in patch {
-            for &v in t {
-                let row = self.nbrs.of(v);
-                for &w in std::iter::once(&v).chain(row.iter()) {
-                    if self.vstamp[w as usize] == stamp || !self.mesh.in_mesh(w) {
-                        continue;
-                    }
-                    self.vstamp[w as usize] = stamp;
-                    if self.pos[w as usize].distance_squared(centre) > reach2 {
-                        continue;
-                    }
-                    for tri in self.mesh.triangles_at(w) {
-                        if self.tstamp[tri as usize] != stamp {
-                            self.tstamp[tri as usize] = stamp;
-                            self.near.push(tri);
-                        }
+        let slack = Vec3::splat(1e-6 * radius);
+        let (lo, hi) = (lo - slack, hi + slack);
+        // Every triangle at a mesh vertex w lies within `fan_reach(w)` of it, so only vertices
+        // that close to the patch's bounding sphere can carry a triangle that meets the patch.
+        // The vertices looked at are the patch's own and their k nearest neighbours.
+        for &v in &corners {
+            let row = self.nbrs.of(v);
+            for &w in std::iter::once(&v).chain(row.iter()) {
+                if self.vstamp[w as usize] == stamp || !self.mesh.in_mesh(w) {
+                    continue;
+                }
+                self.vstamp[w as usize] = stamp;
+                let reach = radius + self.mesh.fan_reach(w);
+                if self.pos[w as usize].distance_squared(centre) > reach * reach {
+                    continue;
+                }
+                for tri in self.mesh.triangles_at(w) {
+                    if self.tstamp[tri as usize] != stamp {
+                        self.tstamp[tri as usize] = stamp;
+                        self.near.push(tri);
                     }
                 }
             }
         }
+        self.corners = corners;
         if wide {
             let ring: Vec<u32> = self.near.clone();
             for tri in ring {
@@ -330,9 +361,8 @@ impl<'a> Builder<'a> {
         for &tri in &self.near {
             let other = self.mesh.tris[tri as usize];
             let q = other.map(|v| self.pos[v as usize]);
-            let qc = (q[0] + q[1] + q[2]) / 3.0;
-            let qr = q.iter().map(|p| p.distance(qc)).fold(0.0f32, f32::max);
-            if qc.distance(centre) > radius + qr + 1e-6 * (radius + qr) {
+            let (qlo, qhi) = (q[0].min(q[1]).min(q[2]), q[0].max(q[1]).max(q[2]));
+            if qlo.cmpgt(hi).any() || qhi.cmplt(lo).any() {
                 continue;
             }
             for t in patch {
@@ -431,9 +461,27 @@ impl<'a> Builder<'a> {
         cands.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         let limits = self.growth_limits();
         let mut added = false;
-        for &(_, c, normal) in cands.iter().take(MAX_TRIES_PER_EDGE) {
-            let _ = normal;
+        let mut split_tried = NONE;
+        for &(_, c, _) in cands.iter().take(MAX_TRIES_PER_EDGE) {
             if let Some(patch) = self.patch_for(u, v, c, limits) {
+                self.add_patch(&patch);
+                added = true;
+                break;
+            }
+            // The move was refused because its triangle lies over a point the rules did not
+            // offer (nearer the edge than rule 2's bound, typically). Every other candidate
+            // beyond that point would lie over it too, and leaving the edge open strands the
+            // point in a hole: the point itself is the move, if it is not a needle.
+            let x = self.covered_refusal;
+            if x == NONE || x == split_tried || !self.alive[x as usize] {
+                continue;
+            }
+            split_tried = x;
+            let px = self.pos[x as usize];
+            if self.split_rules.evaluate(pu, pv, px, n_old).is_none() {
+                continue;
+            }
+            if let Some(patch) = self.patch_for(u, v, x, limits) {
                 self.add_patch(&patch);
                 added = true;
                 break;
@@ -451,42 +499,42 @@ impl<'a> Builder<'a> {
         added
     }
 
-    /// Whether the triangle (u, v, c) would lie over a point of the neighbourhood that is not
+    /// A point of the neighbourhood that the triangle (u, v, c) would lie over and that is not
     /// yet interior: such a point (too close to the edge for rule 2, say) could never be reached
     /// again once covered, so the edge waits for another move instead.
-    fn covers_a_point(&self, t: [u32; 3], front_too: bool) -> bool {
+    fn covered_point(&self, t: [u32; 3], front_too: bool) -> Option<u32> {
         let [u, v, c] = t;
-        let [a, b, d] = t.map(|i| self.pos[i as usize]);
-        let normal = crate::geometry::triangle_normal(a, b, d);
-        let scale = (b - a).length().max((d - a).length()).max((d - b).length());
-        let near = 0.5 * scale;
-        let inside = |x: Vec3| {
-            let off = (x - a).dot(normal);
-            if off.abs() > near {
-                return false;
-            }
-            let q = x - normal * off;
-            let e = |p: Vec3, r: Vec3| (r - p).cross(q - p).dot(normal);
-            let m = 1e-4 * scale * scale;
-            e(a, b) > m && e(b, d) > m && e(d, a) > m
-        };
+        let under = Under::new(t.map(|i| self.pos[i as usize]));
+        // The cheap geometric test first: most neighbours are nowhere near the triangle.
         self.nbrs
             .of(u)
             .iter()
             .chain(self.nbrs.of(v).iter())
             .chain(self.nbrs.of(c).iter())
-            .any(|&x| {
+            .copied()
+            .find(|&x| {
                 x != u
                     && x != v
                     && x != c
-                    && self.alive[x as usize]
-                    && (if front_too {
-                        !self.mesh.is_interior(x)
-                    } else {
-                        !self.mesh.in_mesh(x)
-                    })
-                    && inside(self.pos[x as usize])
+                    && under.holds(self.pos[x as usize])
+                    && self.may_not_be_covered(x, front_too)
             })
+    }
+
+    /// Whether point `x` lies under triangle `t` and may not be covered (see `covered_point`).
+    fn point_under(&self, t: [u32; 3], x: u32, front_too: bool) -> bool {
+        !t.contains(&x)
+            && Under::new(t.map(|i| self.pos[i as usize])).holds(self.pos[x as usize])
+            && self.may_not_be_covered(x, front_too)
+    }
+
+    fn may_not_be_covered(&self, x: u32, front_too: bool) -> bool {
+        self.alive[x as usize]
+            && if front_too {
+                !self.mesh.is_interior(x)
+            } else {
+                !self.mesh.in_mesh(x)
+            }
     }
 
     /// Ear filling first: when the front turns sharply at an end of the edge u→v (free angle
@@ -519,6 +567,16 @@ impl<'a> Builder<'a> {
             if self.patch_is_valid(&[ear], limits) {
                 self.add_patch(&[ear]);
                 return true;
+            }
+            // A free point in the notch: the ear is closed by the fan from it instead.
+            let x = self.covered_refusal;
+            if x != NONE && self.alive[x as usize] && !self.mesh.in_mesh(x) {
+                let [a, b, c] = ear;
+                let fan = [[a, b, x], [b, c, x]];
+                if self.patch_is_valid(&fan, limits) {
+                    self.add_patch(&fan);
+                    return true;
+                }
             }
         }
         false
@@ -582,5 +640,38 @@ impl<'a> Builder<'a> {
         self.rules = strict;
         self.ear_angle = strict_ears;
         Ok(())
+    }
+}
+
+/// The prism over a triangle in which a point counts as lying under it: within half the
+/// triangle's longest edge of its plane, and strictly inside its three edges in projection.
+struct Under {
+    corners: [Vec3; 3],
+    normal: Vec3,
+    depth: f32,
+    margin: f32,
+}
+
+impl Under {
+    fn new(corners: [Vec3; 3]) -> Under {
+        let [a, b, d] = corners;
+        let scale = (b - a).length().max((d - a).length()).max((d - b).length());
+        Under {
+            corners,
+            normal: crate::geometry::triangle_normal(a, b, d),
+            depth: 0.5 * scale,
+            margin: 1e-4 * scale * scale,
+        }
+    }
+
+    fn holds(&self, x: Vec3) -> bool {
+        let [a, b, d] = self.corners;
+        let off = (x - a).dot(self.normal);
+        if off.abs() > self.depth {
+            return false;
+        }
+        let q = x - self.normal * off;
+        let e = |p: Vec3, r: Vec3| (r - p).cross(q - p).dot(self.normal);
+        e(a, b) > self.margin && e(b, d) > self.margin && e(d, a) > self.margin
     }
 }

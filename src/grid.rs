@@ -30,9 +30,23 @@ pub(crate) struct Grid {
     pub(crate) order: Vec<u32>,
 }
 
+/// The key of a cell: its three 21-bit coordinates interleaved bit by bit (Morton order), so
+/// that sorting points by key puts the cells of a neighbourhood near each other in memory, which
+/// every later stage (k-NN, growth) reads together.
 fn pack(c: [i64; 3]) -> u64 {
-    let f = |x: i64| (x.clamp(-COORD_LIMIT, COORD_LIMIT - 1) + COORD_LIMIT) as u64;
-    (f(c[0]) << 42) | (f(c[1]) << 21) | f(c[2])
+    let f = |x: i64| spread_bits((x.clamp(-COORD_LIMIT, COORD_LIMIT - 1) + COORD_LIMIT) as u64);
+    (f(c[0]) << 2) | (f(c[1]) << 1) | f(c[2])
+}
+
+/// Moves bit i of a 21-bit value to bit 3i.
+fn spread_bits(x: u64) -> u64 {
+    let mut x = x & 0x1f_ffff;
+    x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
+    x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
+    x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
+    x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
+    x = (x | (x << 2)) & 0x1249_2492_4924_9249;
+    x
 }
 
 fn hash(key: u64, mask: u64) -> u64 {
@@ -233,6 +247,27 @@ mod tests {
         }
         assert_eq!(seen, 1000);
         assert_eq!(g.order.len(), 1000);
+    }
+
+    #[test]
+    fn keys_interleave_the_coordinates_and_stay_distinct() {
+        let offset = |x: i64| (x + COORD_LIMIT) as u64;
+        assert_eq!(spread_bits(0b1011), 0b001_000_001_001);
+        let corners = [-COORD_LIMIT, -1, 0, 1, COORD_LIMIT - 1];
+        let mut keys = Vec::new();
+        for &x in &corners {
+            for &y in &corners {
+                for &z in &corners {
+                    let k = pack([x, y, z]);
+                    assert_eq!(k & 1, offset(z) & 1);
+                    assert_eq!((k >> 62) & 1, (offset(x) >> 20) & 1);
+                    keys.push(k);
+                }
+            }
+        }
+        keys.sort_unstable();
+        keys.dedup();
+        assert_eq!(keys.len(), corners.len().pow(3));
     }
 
     #[test]

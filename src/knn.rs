@@ -147,7 +147,9 @@ fn query_in_block(grid: &Grid, positions: &[Vec3], i: u32, scratch: &mut Scratch
     if block.dist.len() < k {
         return false;
     }
-    block.dist.select_nth_unstable_by(k - 1, by_distance_then_index);
+    block
+        .dist
+        .select_nth_unstable_by(k - 1, by_distance_then_index);
     let kth = block.dist[k - 1].0;
     // Every point outside the block is at least one cell plus the distance to the nearest
     // wall of the point's own cell away.

@@ -30,6 +30,12 @@ pub(crate) struct Mesh {
     pub prev: Vec<u32>,
     /// For a front edge u→next[u]: the triangle that holds next[u]→u.
     pub front_tri: Vec<u32>,
+    /// Per vertex: the sum of the unit normals of its triangles (kept as triangles come and go,
+    /// so the growth's sector tests need not walk the fan).
+    normal_sum: Vec<Vec3>,
+    /// Per vertex: the longest edge any of its triangles has had. It never shrinks, so every
+    /// triangle at the vertex lies within this distance of it: the intersection guard's bound.
+    longest_edge: Vec<f32>,
 }
 
 /// What a valid patch does to the front.
@@ -52,7 +58,19 @@ impl Mesh {
             next: vec![NONE; n],
             prev: vec![NONE; n],
             front_tri: vec![NONE; n],
+            normal_sum: vec![Vec3::ZERO; n],
+            longest_edge: vec![0.0; n],
         }
+    }
+
+    /// The mean normal of the triangles at `v` (zero when it has none).
+    pub(crate) fn vertex_normal(&self, v: u32) -> Vec3 {
+        self.normal_sum[v as usize].normalize_or_zero()
+    }
+
+    /// A distance from `v` within which every triangle at `v` lies.
+    pub(crate) fn fan_reach(&self, v: u32) -> f32 {
+        self.longest_edge[v as usize]
     }
 
     pub(crate) fn in_mesh(&self, v: u32) -> bool {
@@ -202,9 +220,18 @@ impl Mesh {
     fn push_triangle(&mut self, t: [u32; 3], positions: &[Vec3]) {
         let ti = self.tris.len() as u32;
         let p = t.map(|v| positions[v as usize]);
-        self.normals
-            .push(crate::geometry::triangle_normal(p[0], p[1], p[2]));
+        let normal = crate::geometry::triangle_normal(p[0], p[1], p[2]);
+        self.normals.push(normal);
         self.tris.push(t);
+        let longest = p[0]
+            .distance(p[1])
+            .max(p[1].distance(p[2]))
+            .max(p[2].distance(p[0]));
+        for &v in &t {
+            self.normal_sum[v as usize] += normal;
+            let reach = &mut self.longest_edge[v as usize];
+            *reach = reach.max(longest);
+        }
         for (i, &v) in t.iter().enumerate() {
             self.corner_next.push(self.first_corner[v as usize]);
             self.first_corner[v as usize] = ti * 3 + i as u32;
@@ -266,6 +293,14 @@ impl Mesh {
                     at = nx;
                 }
             }
+        }
+        let normal = self.normals[t as usize];
+        for &x in &tri {
+            self.normal_sum[x as usize] = if self.in_mesh(x) {
+                self.normal_sum[x as usize] - normal
+            } else {
+                Vec3::ZERO
+            };
         }
         self.tris[t as usize] = [NONE; 3];
         true

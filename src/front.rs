@@ -96,6 +96,12 @@ pub(crate) struct Builder<'a> {
     scratch: Vec<(f32, u32, Vec3)>,
     near: Vec<u32>,
     corners: Vec<u32>,
+    /// While the candidates of one front edge are tried: the edge, the stamp its scan left on
+    /// the points of N(u) ∪ N(v), and those of them a triangle may not cover, with their
+    /// positions (the covering guard reads them from here, not from the whole cloud).
+    around_edge: (u32, u32),
+    around_stamp: u32,
+    around: Vec<(u32, Vec3)>,
 }
 
 impl<'a> Builder<'a> {
@@ -130,6 +136,9 @@ impl<'a> Builder<'a> {
             scratch: Vec::new(),
             near: Vec::new(),
             corners: Vec::new(),
+            around_edge: (NONE, NONE),
+            around_stamp: 0,
+            around: Vec::new(),
         }
     }
 
@@ -446,18 +455,26 @@ impl<'a> Builder<'a> {
         let stamp = self.next_stamp();
         let mut cands = std::mem::take(&mut self.scratch);
         cands.clear();
+        self.around.clear();
         for &c in self.nbrs.of(u).iter().chain(self.nbrs.of(v).iter()) {
-            if c == u || c == v || c == w || self.vstamp[c as usize] == stamp {
+            if c == u || c == v || self.vstamp[c as usize] == stamp {
                 continue;
             }
             self.vstamp[c as usize] = stamp;
             if !self.alive[c as usize] || self.mesh.is_interior(c) {
                 continue;
             }
-            if let Some(s) = self.rules.evaluate(pu, pv, self.pos[c as usize], n_old) {
+            let pc = self.pos[c as usize];
+            self.around.push((c, pc));
+            if c == w {
+                continue;
+            }
+            if let Some(s) = self.rules.evaluate(pu, pv, pc, n_old) {
                 cands.push((s.score, c, s.normal));
             }
         }
+        self.around_edge = (u, v);
+        self.around_stamp = stamp;
         cands.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         let limits = self.growth_limits();
         let mut added = false;
@@ -487,6 +504,7 @@ impl<'a> Builder<'a> {
                 break;
             }
         }
+        self.around_edge = (NONE, NONE);
         if cands.is_empty() {
             self.stats.no_candidate += 1;
         }
@@ -505,6 +523,25 @@ impl<'a> Builder<'a> {
     fn covered_point(&self, t: [u32; 3], front_too: bool) -> Option<u32> {
         let [u, v, c] = t;
         let under = Under::new(t.map(|i| self.pos[i as usize]));
+        if front_too && (u, v) == self.around_edge {
+            // A triangle on the edge whose candidates are being tried: N(u) ∪ N(v) was
+            // gathered with its status, only N(c) is left to read.
+            let seen = self.around_stamp;
+            return self
+                .around
+                .iter()
+                .find(|&&(x, p)| x != c && under.holds(p))
+                .map(|&(x, _)| x)
+                .or_else(|| {
+                    self.nbrs.of(c).iter().copied().find(|&x| {
+                        self.vstamp[x as usize] != seen
+                            && x != u
+                            && x != v
+                            && under.holds(self.pos[x as usize])
+                            && self.may_not_be_covered(x, front_too)
+                    })
+                });
+        }
         // The cheap geometric test first: most neighbours are nowhere near the triangle.
         self.nbrs
             .of(u)

@@ -687,21 +687,36 @@ struct Under {
     normal: Vec3,
     depth: f32,
     margin: f32,
+    /// A sphere around the prism, for a quick rejection of the many points far from it.
+    centre: Vec3,
+    radius2: f32,
 }
 
 impl Under {
     fn new(corners: [Vec3; 3]) -> Under {
         let [a, b, d] = corners;
         let scale = (b - a).length().max((d - a).length()).max((d - b).length());
+        let centre = (a + b + d) / 3.0;
+        let spread2 = centre
+            .distance_squared(a)
+            .max(centre.distance_squared(b))
+            .max(centre.distance_squared(d));
+        let depth = 0.5 * scale;
         Under {
             corners,
             normal: crate::geometry::triangle_normal(a, b, d),
-            depth: 0.5 * scale,
+            depth,
             margin: 1e-4 * scale * scale,
+            centre,
+            // Slack for rounding: the exact test below decides.
+            radius2: (spread2 + depth * depth) * (1.0 + 1e-4),
         }
     }
 
     fn holds(&self, x: Vec3) -> bool {
+        if x.distance_squared(self.centre) > self.radius2 {
+            return false;
+        }
         let [a, b, d] = self.corners;
         let off = (x - a).dot(self.normal);
         if off.abs() > self.depth {

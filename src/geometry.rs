@@ -19,7 +19,29 @@ pub(crate) fn angle_at(at: Vec3, p: Vec3, q: Vec3) -> f32 {
     if denom <= 0.0 {
         return 0.0;
     }
-    (u.dot(v) / denom).clamp(-1.0, 1.0).acos()
+    acos_approx(u.dot(v) / denom)
+}
+
+/// arccos to within 2e-7 rad (Abramowitz and Stegun 4.4.46, 7th degree), without the libm
+/// call: the rules score tens of candidates per triangle and the angles only rank them or
+/// compare them with bounds given in whole degrees.
+// The coefficients are written as published, beyond f32's precision.
+#[allow(clippy::excessive_precision)]
+pub(crate) fn acos_approx(x: f32) -> f32 {
+    let x = x.clamp(-1.0, 1.0);
+    let a = x.abs();
+    let p = ((((((-0.001_262_491_1 * a + 0.006_670_090_1) * a - 0.017_088_125_6) * a
+        + 0.030_891_881_0)
+        * a
+        - 0.050_174_304_6)
+        * a
+        + 0.088_978_987_4)
+        * a
+        - 0.214_598_801_6)
+        * a
+        + 1.570_796_305_0;
+    let r = (1.0 - a).sqrt() * p;
+    if x < 0.0 { std::f32::consts::PI - r } else { r }
 }
 
 /// The smallest and the largest angle of triangle (a, b, c), in radians.
@@ -48,14 +70,32 @@ fn d(v: Vec3) -> DVec3 {
 }
 
 /// The corners two triangles share, as (corner in `a`, corner in `b`) pairs, by vertex index.
-pub(crate) fn shared_corners(a: &[u32; 3], b: &[u32; 3]) -> Vec<(usize, usize)> {
-    let mut shared = Vec::with_capacity(3);
+pub(crate) fn shared_corners(a: &[u32; 3], b: &[u32; 3]) -> SharedCorners {
+    let mut shared = SharedCorners {
+        pairs: [(0, 0); 3],
+        len: 0,
+    };
     for (i, x) in a.iter().enumerate() {
         if let Some(j) = b.iter().position(|y| y == x) {
-            shared.push((i, j));
+            shared.pairs[shared.len] = (i, j);
+            shared.len += 1;
         }
     }
     shared
+}
+
+/// Up to three (corner in a, corner in b) pairs, without a heap allocation: the guard asks for
+/// them for every pair of triangles it tests.
+pub(crate) struct SharedCorners {
+    pairs: [(usize, usize); 3],
+    len: usize,
+}
+
+impl std::ops::Deref for SharedCorners {
+    type Target = [(usize, usize)];
+    fn deref(&self) -> &[(usize, usize)] {
+        &self.pairs[..self.len]
+    }
 }
 
 /// Relative tolerance of the f64 predicates, against the squared scale of the triangles.
@@ -296,6 +336,16 @@ fn edge_sharing_triangles_fold(a: [DVec3; 3], b: [DVec3; 3], shared: &[(usize, u
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_arccos_approximation_is_within_a_microradian() {
+        let worst = (0..=20_000)
+            .map(|i| -1.0 + i as f32 / 10_000.0)
+            .map(|x: f32| (acos_approx(x) as f64 - (x as f64).clamp(-1.0, 1.0).acos()).abs())
+            .fold(0.0f64, f64::max);
+        assert!(worst < 1e-6, "worst error {worst}");
+    }
+
     use super::*;
 
     fn v(x: f32, y: f32, z: f32) -> Vec3 {
@@ -423,7 +473,7 @@ mod ground_truth_tests {
                     if triangles_intersect(pa, pb, &shared) {
                         bad += 1;
                         if bad < 5 {
-                            eprintln!("{name}: {a:?} {b:?} shared {shared:?}");
+                            eprintln!("{name}: {a:?} {b:?} shared {:?}", &shared[..]);
                         }
                     }
                 }

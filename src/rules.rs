@@ -113,7 +113,7 @@ impl Rules {
         if self.min_angle > 0.0 && crate::geometry::min_max_angle(u, v, c).0 < self.min_angle {
             return None;
         }
-        let fold = cos.clamp(-1.0, 1.0).acos();
+        let fold = crate::geometry::acos_approx(cos);
         Some(Scored {
             normal,
             score: angle_at(c, u, v) - FOLD_WEIGHT * fold,

@@ -11,7 +11,7 @@ use crate::Error;
 use crate::geometry::{min_max_angle, triangles_intersect};
 use crate::knn::Neighbours;
 use crate::mesh::{Mesh, NONE, PatchEffect};
-use crate::progress::{Reporter, Stage};
+use crate::progress::{Stage, Ticker};
 use crate::rules::Rules;
 use glam::Vec3;
 use std::collections::VecDeque;
@@ -422,7 +422,7 @@ impl<'a> Builder<'a> {
     /// Expands front edges until none can be expanded.
     pub(crate) fn grow(
         &mut self,
-        reporter: &mut Reporter,
+        reporter: &mut dyn Ticker,
         meshed_before: usize,
         total: usize,
     ) -> Result<(), Error> {
@@ -653,7 +653,7 @@ impl<'a> Builder<'a> {
     /// cost stays proportional to the triangles made, however many seeds there are.
     pub(crate) fn grow_all_passes(
         &mut self,
-        reporter: &mut Reporter,
+        reporter: &mut dyn Ticker,
         total: usize,
     ) -> Result<(), Error> {
         let strict = self.rules;

@@ -38,6 +38,36 @@ fn pack(c: [i64; 3]) -> u64 {
     (f(c[0]) << 2) | (f(c[1]) << 1) | f(c[2])
 }
 
+/// The inverse of `spread_bits`: gathers bits 0, 3, 6… into a 21-bit value.
+fn gather_bits(x: u64) -> u64 {
+    let mut x = x & 0x1249_2492_4924_9249;
+    x = (x | (x >> 2)) & 0x10c3_0c30_c30c_30c3;
+    x = (x | (x >> 4)) & 0x100f_00f0_0f00_f00f;
+    x = (x | (x >> 8)) & 0x001f_0000_ff00_00ff;
+    x = (x | (x >> 16)) & 0x001f_0000_0000_ffff;
+    x = (x | (x >> 32)) & 0x1f_ffff;
+    x
+}
+
+/// Cell coordinates of a key.
+fn unpack(key: u64) -> [i64; 3] {
+    let f = |x: u64| gather_bits(x) as i64 - COORD_LIMIT;
+    [f(key >> 2), f(key >> 1), f(key)]
+}
+
+/// Bits of cell coordinate per axis in a key.
+const KEY_BITS: u32 = 21;
+
+/// A cube of the octree over the grid's cells, with the run of points it holds (points in grid
+/// order, see `Grid::renumber`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tile {
+    pub start: u32,
+    pub end: u32,
+    pub lo: Vec3,
+    pub hi: Vec3,
+}
+
 /// Moves bit i of a 21-bit value to bit 3i.
 fn spread_bits(x: u64) -> u64 {
     let mut x = x & 0x1f_ffff;
@@ -153,6 +183,54 @@ impl Grid {
     pub(crate) fn occupied_cells(&self) -> usize {
         self.cells.len()
     }
+
+    /// The leaves of the octree over the cells whose cubes hold at most `max_points` points
+    /// (a single cell may hold more), in key order. A cube's cells are one run of keys, so its
+    /// points are one run of indices once renumbered. Cubes are convex and disjoint: what is
+    /// built inside one cannot cross what is built inside another.
+    pub(crate) fn tiles(&self, max_points: usize) -> Vec<Tile> {
+        let mut out = Vec::new();
+        self.split_cube(&self.cells, KEY_BITS, max_points, &mut out);
+        out
+    }
+
+    fn split_cube(
+        &self,
+        cells: &[(u64, u32, u32)],
+        level: u32,
+        max_points: usize,
+        out: &mut Vec<Tile>,
+    ) {
+        let (Some(first), Some(last)) = (cells.first(), cells.last()) else {
+            return;
+        };
+        let points = (last.1 + last.2 - first.1) as usize;
+        if points <= max_points || level == 0 || cells.len() == 1 {
+            // The cube's corner cell: the key with its low 3·level bits cleared.
+            let corner = if level >= KEY_BITS {
+                [-COORD_LIMIT; 3]
+            } else {
+                unpack(first.0 & !((1u64 << (3 * level)) - 1))
+            };
+            let side = (1i64 << level) as f32 * self.cell;
+            let lo = self.cell_min(corner);
+            out.push(Tile {
+                start: first.1,
+                end: last.1 + last.2,
+                lo,
+                hi: lo + Vec3::splat(side),
+            });
+            return;
+        }
+        let child = |key: u64| key >> (3 * (level - 1));
+        let mut at = 0;
+        while at < cells.len() {
+            let c = child(cells[at].0);
+            let len = cells[at..].partition_point(|e| child(e.0) == c);
+            self.split_cube(&cells[at..at + len], level - 1, max_points, out);
+            at += len;
+        }
+    }
 }
 
 fn cell_of(p: Vec3, origin: Vec3, inv_cell: f32) -> [i64; 3] {
@@ -250,6 +328,37 @@ mod tests {
     }
 
     #[test]
+    fn tiles_are_disjoint_cubes_that_hold_their_points() {
+        let pts: Vec<Vec3> = (0..20_000)
+            .map(|i| {
+                let t = i as f32 * 0.013;
+                Vec3::new(t.sin() * 3.0, t.cos() * 2.0, (t * 0.37).sin())
+            })
+            .collect();
+        let mut g = Grid::build(&pts, 16.0);
+        let pts: Vec<Vec3> = g.order.iter().map(|&i| pts[i as usize]).collect();
+        g.renumber();
+        let tiles = g.tiles(1000);
+        assert!(tiles.len() > 20, "{} tiles", tiles.len());
+        let mut next = 0;
+        for t in &tiles {
+            assert_eq!(t.start, next, "tiles cover the points in order");
+            next = t.end;
+            assert!(
+                t.end - t.start <= 1000
+                    || g.points_in(g.cell_of(pts[t.start as usize])).len() > 1000
+            );
+            for p in &pts[t.start as usize..t.end as usize] {
+                assert!(
+                    p.cmpge(t.lo - 1e-4).all() && p.cmple(t.hi + 1e-4).all(),
+                    "{p} outside {t:?}"
+                );
+            }
+        }
+        assert_eq!(next as usize, pts.len());
+    }
+
+    #[test]
     fn keys_interleave_the_coordinates_and_stay_distinct() {
         let offset = |x: i64| (x + COORD_LIMIT) as u64;
         assert_eq!(spread_bits(0b1011), 0b001_000_001_001);
@@ -259,6 +368,7 @@ mod tests {
             for &y in &corners {
                 for &z in &corners {
                     let k = pack([x, y, z]);
+                    assert_eq!(unpack(k), [x, y, z]);
                     assert_eq!(k & 1, offset(z) & 1);
                     assert_eq!((k >> 62) & 1, (offset(x) >> 20) & 1);
                     keys.push(k);

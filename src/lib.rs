@@ -29,6 +29,7 @@ mod pipeline;
 mod progress;
 mod rules;
 mod seed;
+mod tiles;
 pub mod topology;
 
 pub mod ffi;

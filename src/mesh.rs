@@ -217,6 +217,30 @@ impl Mesh {
         fresh
     }
 
+    /// Adds triangles grown elsewhere on vertices this mesh does not have yet (a tile's), and
+    /// puts their boundary on the front. They must form a mesh whose every vertex is manifold,
+    /// as a builder's are.
+    pub(crate) fn insert_grown(&mut self, tris: &[[u32; 3]], positions: &[Vec3]) {
+        let base = self.tris.len();
+        for t in tris {
+            self.push_triangle(*t, positions);
+        }
+        for ti in base..self.tris.len() {
+            let t = self.tris[ti];
+            for i in 0..3 {
+                let (x, y) = (t[i], t[(i + 1) % 3]);
+                let opposite = self
+                    .triangles_at(x)
+                    .any(|s| has_half_edge(&self.tris[s as usize], y, x));
+                if !opposite {
+                    self.next[y as usize] = x;
+                    self.prev[x as usize] = y;
+                    self.front_tri[y as usize] = ti as u32;
+                }
+            }
+        }
+    }
+
     fn push_triangle(&mut self, t: [u32; 3], positions: &[Vec3]) {
         let ti = self.tris.len() as u32;
         let p = t.map(|v| positions[v as usize]);

@@ -8,7 +8,7 @@ use crate::knn::{self, NONE};
 use crate::progress::{Reporter, Stage};
 use crate::rules::Rules;
 use crate::{Error, Params, PointStatus, Summary, Triangulation};
-use crate::{dedup, holes, seed, topology};
+use crate::{dedup, holes, seed, tiles, topology};
 use glam::Vec3;
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -113,6 +113,7 @@ fn run_stages(
 
     rep.force(Stage::Neighbours, 0.0)?;
     let nbrs = knn::compute(&pos, &grid, params.k, workers, &mut rep)?;
+    let tiles = grid.tiles(tiles::TILE_POINTS);
     drop(grid);
     clock.lap(Stage::Neighbours);
 
@@ -134,8 +135,23 @@ fn run_stages(
     clock.lap(Stage::Duplicates);
 
     rep.force(Stage::Growth, 0.0)?;
-    let mut b = Builder::new(&pos, &nbrs, &alive, Rules::from_params(params));
+    let rules = Rules::from_params(params);
+    let mut b = Builder::new(&pos, &nbrs, &alive, rules);
     let mut seeds = 0usize;
+    // The paper's single front (no re-seeding) is grown as one; otherwise the tiles first, in
+    // parallel, then the seams between them from the front their union leaves.
+    if params.reseed && tiles.len() > 1 {
+        let grown = tiles::grow_tiles(&tiles, &pos, &nbrs, &alive, rules, workers, &mut rep)?;
+        seeds += grown.seeds;
+        b.mesh.insert_grown(&grown.triangles, &pos);
+        drop(grown);
+        for v in 0..pos.len() as u32 {
+            if b.mesh.on_front(v) {
+                b.enqueue(v);
+            }
+        }
+        b.grow_all_passes(&mut rep, alive_count)?;
+    }
     for (visited, p1) in workers
         .run(|| seed::seed_order(&pos))
         .into_iter()

@@ -75,3 +75,29 @@ impl<'a> Reporter<'a> {
         }
     }
 }
+
+/// What a long loop reports through: the caller's callback on the caller's thread, or only the
+/// shared cancel flag on a worker thread.
+pub(crate) trait Ticker {
+    fn tick(&mut self, stage: Stage, fraction: f32) -> Result<(), Error>;
+}
+
+impl Ticker for Reporter<'_> {
+    fn tick(&mut self, stage: Stage, fraction: f32) -> Result<(), Error> {
+        Reporter::tick(self, stage, fraction)
+    }
+}
+
+/// The ticker of work running on a worker thread: the caller's thread reports progress and
+/// raises `cancel` when the callback asks to stop; the work checks it at every tick.
+pub(crate) struct CancelFlag<'a>(pub &'a std::sync::atomic::AtomicBool);
+
+impl Ticker for CancelFlag<'_> {
+    fn tick(&mut self, _: Stage, _: f32) -> Result<(), Error> {
+        if self.0.load(std::sync::atomic::Ordering::Relaxed) {
+            Err(Error::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
+}

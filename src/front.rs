@@ -13,6 +13,7 @@ use crate::knn::Neighbours;
 use crate::mesh::{Mesh, NONE, PatchEffect};
 use crate::progress::{Stage, Ticker};
 use crate::rules::Rules;
+use crate::unionfind::UnionFind;
 use glam::Vec3;
 use std::collections::VecDeque;
 
@@ -96,6 +97,11 @@ pub(crate) struct Builder<'a> {
     scratch: Vec<(f32, u32, Vec3)>,
     near: Vec<u32>,
     corners: Vec<u32>,
+    /// The connected components of the mesh so far (patches only ever join them).
+    components: UnionFind,
+    /// A front loop this short is a hole (the caller's `max_hole_edges`): gluing it to another
+    /// loop of its own component would add a handle (see `glue_adds_a_handle`).
+    pub hole_edges: usize,
     /// While the candidates of one front edge are tried: the edge, the stamp its scan left on
     /// the points of N(u) ∪ N(v), and those of them a triangle may not cover, with their
     /// positions (the covering guard reads them from here, not from the whole cloud).
@@ -136,6 +142,8 @@ impl<'a> Builder<'a> {
             scratch: Vec::new(),
             near: Vec::new(),
             corners: Vec::new(),
+            components: UnionFind::new(n),
+            hole_edges: crate::Params::default().max_hole_edges,
             around_edge: (NONE, NONE),
             around_stamp: 0,
             around: Vec::new(),
@@ -390,6 +398,10 @@ impl<'a> Builder<'a> {
     pub(crate) fn add_patch(&mut self, patch: &[[u32; 3]]) {
         self.mesh.apply_patch(patch, self.pos);
         for t in patch {
+            self.components.union(t[0], t[1]);
+            self.components.union(t[1], t[2]);
+        }
+        for t in patch {
             for &x in t {
                 if self.mesh.on_front(x) {
                     self.enqueue(x);
@@ -398,6 +410,20 @@ impl<'a> Builder<'a> {
                         self.enqueue(p);
                     }
                 }
+            }
+        }
+    }
+
+    /// Takes in triangles grown elsewhere (the tiles') and queues their front.
+    pub(crate) fn insert_grown(&mut self, tris: &[[u32; 3]]) {
+        self.mesh.insert_grown(tris, self.pos);
+        for t in tris {
+            self.components.union(t[0], t[1]);
+            self.components.union(t[1], t[2]);
+        }
+        for v in 0..self.pos.len() as u32 {
+            if self.mesh.on_front(v) {
+                self.enqueue(v);
             }
         }
     }
@@ -638,6 +664,9 @@ impl<'a> Builder<'a> {
         if quality(&options[1]) > quality(&options[0]) {
             options.swap(0, 1);
         }
+        if self.glue_adds_a_handle(u, c) {
+            return None;
+        }
         for ear in options {
             let patch = [first, ear];
             if self.patch_is_valid(&patch, limits) {
@@ -645,6 +674,37 @@ impl<'a> Builder<'a> {
             }
         }
         None
+    }
+
+    /// Whether gluing front vertex `c` to the front edge at `u` would join two different front
+    /// loops of one component, one of them short. Gluing within one loop splits it (a hole
+    /// closes off); gluing two components joins them; but joining two loops of one component
+    /// adds a handle to the surface. A closed surface of genus g needs 2g such joins, between
+    /// loops that wrap around it (long ones: the kitten's are ~32 edges); a loop no longer than
+    /// the holes the filler closes is a hole left where fronts met, and attaching it to another
+    /// loop is the tunnel of topological noise, so it is refused and the hole is left to the
+    /// hole filling.
+    fn glue_adds_a_handle(&mut self, u: u32, c: u32) -> bool {
+        if self.components.find(u) != self.components.find(c) {
+            return false;
+        }
+        let next = &self.mesh.next;
+        let bound = self.hole_edges.max(3);
+        // Whether the loop through `from` closes within the bound without passing `other`.
+        let short_without = |from: u32, other: u32| {
+            let mut x = next[from as usize];
+            for _ in 0..bound {
+                if x == other || x == NONE {
+                    return false;
+                }
+                if x == from {
+                    return true;
+                }
+                x = next[x as usize];
+            }
+            false
+        };
+        short_without(u, c) || short_without(c, u)
     }
 
     /// Grows the current front to exhaustion in three passes: the paper's rules, then the

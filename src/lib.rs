@@ -31,6 +31,7 @@ mod rules;
 mod seed;
 mod tiles;
 pub mod topology;
+mod unionfind;
 
 pub mod ffi;
 pub mod io;

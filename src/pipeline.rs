@@ -7,6 +7,7 @@ use crate::grid::Grid;
 use crate::knn::{self, NONE};
 use crate::progress::{Reporter, Stage};
 use crate::rules::Rules;
+use crate::unionfind::UnionFind;
 use crate::{Error, Params, PointStatus, Summary, Triangulation};
 use crate::{dedup, holes, seed, tiles, topology};
 use glam::Vec3;
@@ -137,19 +138,15 @@ fn run_stages(
     rep.force(Stage::Growth, 0.0)?;
     let rules = Rules::from_params(params);
     let mut b = Builder::new(&pos, &nbrs, &alive, rules);
+    b.hole_edges = params.max_hole_edges;
     let mut seeds = 0usize;
     // The paper's single front (no re-seeding) is grown as one; otherwise the tiles first, in
     // parallel, then the seams between them from the front their union leaves.
     if params.reseed && tiles.len() > 1 {
-        let grown = tiles::grow_tiles(&tiles, &pos, &nbrs, &alive, rules, workers, &mut rep)?;
+        let grown = tiles::grow_tiles(&tiles, &pos, &nbrs, &alive, params, workers, &mut rep)?;
         seeds += grown.seeds;
-        b.mesh.insert_grown(&grown.triangles, &pos);
+        b.insert_grown(&grown.triangles);
         drop(grown);
-        for v in 0..pos.len() as u32 {
-            if b.mesh.on_front(v) {
-                b.enqueue(v);
-            }
-        }
         b.grow_all_passes(&mut rep, alive_count)?;
     }
     for (visited, p1) in workers
@@ -279,28 +276,16 @@ fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
 /// front, which the growth already knows.
 fn orient_closed_components(pos: &[Vec3], tris: &mut [[u32; 3]], on_front: &[bool]) -> usize {
     let n = pos.len();
-    let mut parent: Vec<u32> = (0..n as u32).collect();
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            let up = p[p[x as usize] as usize];
-            p[x as usize] = up;
-            x = up;
-        }
-        x
-    }
+    let mut sets = UnionFind::new(n);
     for t in tris.iter() {
-        for i in 0..2 {
-            let (a, b) = (find(&mut parent, t[i]), find(&mut parent, t[i + 1]));
-            if a != b {
-                parent[a.max(b) as usize] = a.min(b);
-            }
-        }
+        sets.union(t[0], t[1]);
+        sets.union(t[1], t[2]);
     }
     let mut open = vec![false; n];
     let mut volume = vec![0f64; n];
     let mut is_root = vec![false; n];
     for t in tris.iter() {
-        let r = find(&mut parent, t[0]) as usize;
+        let r = sets.find(t[0]) as usize;
         is_root[r] = true;
         let [a, b, c] = t.map(|v| pos[v as usize].as_dvec3());
         volume[r] += a.dot(b.cross(c));
@@ -309,7 +294,7 @@ fn orient_closed_components(pos: &[Vec3], tris: &mut [[u32; 3]], on_front: &[boo
         }
     }
     for t in tris.iter_mut() {
-        let r = find(&mut parent, t[0]) as usize;
+        let r = sets.find(t[0]) as usize;
         if !open[r] && volume[r] < 0.0 {
             t.swap(1, 2);
         }

@@ -53,7 +53,7 @@ pub(crate) fn grow_tiles(
     pos: &[Vec3],
     nbrs: &Neighbours,
     alive: &[bool],
-    rules: Rules,
+    params: &crate::Params,
     workers: &Workers,
     rep: &mut Reporter,
 ) -> Result<Grown, Error> {
@@ -66,7 +66,7 @@ pub(crate) fn grow_tiles(
                 tiles
                     .par_iter()
                     .map(|tile| {
-                        let grown = grow_tile(tile, pos, nbrs, alive, rules, &cancel);
+                        let grown = grow_tile(tile, pos, nbrs, alive, params, &cancel);
                         done.fetch_add((tile.end - tile.start) as usize, Ordering::Relaxed);
                         grown
                     })
@@ -109,7 +109,7 @@ fn grow_tile(
     pos: &[Vec3],
     nbrs: &Neighbours,
     alive: &[bool],
-    rules: Rules,
+    params: &crate::Params,
     cancel: &AtomicBool,
 ) -> Result<Grown, Error> {
     let (start, end) = (tile.start as usize, tile.end as usize);
@@ -135,7 +135,8 @@ fn grow_tile(
                 .is_some_and(|&j| CORE_MARGIN * pos[j as usize].distance(p) < wall);
     }
     let local_nbrs = Neighbours { k, ids };
-    let mut b = Builder::new(local_pos, &local_nbrs, &core, rules);
+    let mut b = Builder::new(local_pos, &local_nbrs, &core, Rules::from_params(params));
+    b.hole_edges = params.max_hole_edges;
     let mut ticker = CancelFlag(cancel);
     let mut seeds = 0;
     for p1 in seed::seed_order(local_pos) {

@@ -90,9 +90,19 @@ impl Grid {
     /// around their own (measured on igea, 134k and 1M points), which the search gathers once
     /// per cell.
     pub(crate) fn build(positions: &[Vec3], target: f32) -> Grid {
-        let (lo, hi) = bounds(positions);
-        let cell = choose_cell_size(positions, lo, hi, target);
-        Grid::with_cell_size(positions, lo, cell)
+        // The cell size and the origin come from the bulk of the cloud, not from its bounding
+        // box: a few far outliers would otherwise make the cells so large (keys hold 2^21 cells
+        // per axis) that the cloud fell into a handful of them, and every query scanned them
+        // all. Outliers beyond the key range share the cells at its edge; their neighbours
+        // come from the coarser levels of the k-NN search.
+        let (mut lo, mid, mut hi) = bulk_bounds(positions);
+        if (hi - lo).max_element() <= 0.0 {
+            // The bulk is one point (identical points and a few others): the whole box sets
+            // the scale then.
+            (lo, hi) = bounds(positions);
+        }
+        let cell = choose_cell_size(positions, lo, hi, mid, target);
+        Grid::with_cell_size(positions, mid, cell)
     }
 
     /// Builds the grid with a given cell size (coarser levels of the k-NN fallback use this).
@@ -251,6 +261,30 @@ pub(crate) fn bounds(positions: &[Vec3]) -> (Vec3, Vec3) {
         )
 }
 
+/// Share of the points, at each end of every axis, left out of the bulk of the cloud.
+const BULK_TAIL: f64 = 0.01;
+
+/// The bulk of the cloud: per axis, the 1st and the 99th percentile of the coordinates and
+/// the median between them.
+fn bulk_bounds(positions: &[Vec3]) -> (Vec3, Vec3, Vec3) {
+    let n = positions.len();
+    if n == 0 {
+        return (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+    }
+    let tail = ((n as f64 * BULK_TAIL) as usize).min((n - 1) / 2);
+    let (mut lo, mut mid, mut hi) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+    let mut axis: Vec<f32> = Vec::with_capacity(n);
+    for a in 0..3 {
+        axis.clear();
+        axis.extend(positions.iter().map(|p| p[a]));
+        let mut rank = |r: usize| *axis.select_nth_unstable_by(r, f32::total_cmp).1;
+        lo[a] = rank(tail);
+        mid[a] = rank(n / 2);
+        hi[a] = rank(n - 1 - tail);
+    }
+    (lo, mid, hi)
+}
+
 /// Point-weighted mean occupancy Σ occ² / n of a grid of the given cell size.
 fn weighted_occupancy(positions: &[Vec3], origin: Vec3, cell: f32) -> f32 {
     let inv = 1.0 / cell;
@@ -271,7 +305,7 @@ fn weighted_occupancy(positions: &[Vec3], origin: Vec3, cell: f32) -> f32 {
     (sum / positions.len().max(1) as f64) as f32
 }
 
-fn choose_cell_size(positions: &[Vec3], lo: Vec3, hi: Vec3, target: f32) -> f32 {
+fn choose_cell_size(positions: &[Vec3], lo: Vec3, hi: Vec3, origin: Vec3, target: f32) -> f32 {
     let n = positions.len().max(1) as f32;
     let e = (hi - lo).max(Vec3::splat(0.0));
     let extent = e.max_element();
@@ -288,7 +322,7 @@ fn choose_cell_size(positions: &[Vec3], lo: Vec3, hi: Vec3, target: f32) -> f32 
         .max(extent * extent * 1e-6);
     let mut cell = ((area / n).sqrt() * target.sqrt()).clamp(min_cell, extent * 2.0);
     for _ in 0..MAX_REFINE {
-        let w = weighted_occupancy(positions, lo, cell);
+        let w = weighted_occupancy(positions, origin, cell);
         if (OCCUPANCY_BAND.0 * target..=OCCUPANCY_BAND.1 * target).contains(&w) {
             break;
         }

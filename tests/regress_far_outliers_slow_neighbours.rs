@@ -3,6 +3,8 @@
 //! with 8 outliers at the corners of a cube ±1e8 it takes 3.8 s, and 100k points on a sphere of
 //! radius 1e-4 with outliers at ±1e4 take 91 s in all
 //! (`worst_case_scaling::hundred_thousand_points_in_one_cell_with_far_outliers`).
+//! Fixed by sizing and placing the grid from the bulk of the cloud (1st to 99th percentile,
+//! origin at the median): 0.48 s and 1.3 s.
 
 mod common;
 use common::*;
@@ -24,7 +26,6 @@ fn neighbours_time(pts: &[[f32; 3]]) -> Duration {
 }
 
 #[test]
-#[ignore = "known bug, issue 4 item 3: far outliers coarsen the grid past the cluster (quadratic k-NN)"]
 fn far_outliers_do_not_slow_the_neighbour_search() {
     let pts = sphere(20_000, 1.0, [0.0; 3], &mut Rng(21));
     let plain = neighbours_time(&pts);

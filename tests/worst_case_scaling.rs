@@ -106,8 +106,6 @@ fn hundred_thousand_collinear_points() {
 }
 
 #[test]
-#[ignore = "open bug: takes 91 s (the neighbours stage with far outliers, see \
-            regress_far_outliers_slow_neighbours); un-ignore once that passes"]
 fn hundred_thousand_points_in_one_cell_with_far_outliers() {
     let t = check_one_cell(one_cell(100_000), 0.95);
     assert!(t < BOUND_100K, "took {t:?}");

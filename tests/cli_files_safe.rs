@@ -144,9 +144,10 @@ fn an_existing_output_survives_a_failed_triangulation() {
 #[cfg(unix)]
 #[test]
 fn an_interrupted_run_leaves_nothing() {
-    // ~90k points: the triangulation takes well over the 300 ms after which the signal comes.
+    // 640k points: the run (several seconds; 90k points once were, but now take under 300 ms)
+    // lasts well past the 300 ms after which the signal comes.
     let dir = scratch("interrupted");
-    let input = grid_xyz(&dir, "grid.xyz", 300);
+    let input = grid_xyz(&dir, "grid.xyz", 800);
     let existing = dir.join("mesh.ply");
     std::fs::write(&existing, b"precious").unwrap();
     for signal in ["INT", "TERM", "KILL"] {

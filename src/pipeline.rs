@@ -147,6 +147,7 @@ fn run_stages(
         seeds += grown.seeds;
         b.insert_grown(&grown.triangles);
         drop(grown);
+        rep.tick(Stage::Growth, 0.9)?;
         b.grow_all_passes(&mut rep, alive_count)?;
     }
     for (visited, p1) in workers

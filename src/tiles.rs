@@ -88,6 +88,10 @@ pub(crate) fn grow_tiles(
             Err(panic) => std::panic::resume_unwind(panic),
         }
     })?;
+    if cancel.load(Ordering::Relaxed) {
+        // The callback said stop after the last tile had finished: it is not called again.
+        return Err(Error::Cancelled);
+    }
     let mut all = Grown {
         triangles: Vec::with_capacity(grown.iter().map(|g| g.triangles.len()).sum()),
         front: Vec::new(),
@@ -98,7 +102,9 @@ pub(crate) fn grow_tiles(
         all.front.extend_from_slice(&g.front);
         all.seeds += g.seeds;
     }
+    rep.tick(Stage::Growth, 0.9)?;
     orient_consistently(&mut all.triangles, &all.front, pos, nbrs);
+    rep.tick(Stage::Growth, 0.9)?;
     Ok(all)
 }
 

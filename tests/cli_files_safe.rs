@@ -141,16 +141,34 @@ fn an_existing_output_survives_a_failed_triangulation() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
+/// Whether this process ignores SIGINT (bit 1 of the `SigIgn` mask in /proc/self/status).
+#[cfg(unix)]
+fn sigint_ignored() -> bool {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("SigIgn:"))
+                .and_then(|m| u64::from_str_radix(m.trim(), 16).ok())
+        })
+        .is_some_and(|mask| mask & (1 << 1) != 0)
+}
+
 #[cfg(unix)]
 #[test]
 fn an_interrupted_run_leaves_nothing() {
-    // 640k points: the run (several seconds; 90k points once were, but now take under 300 ms)
-    // lasts well past the 300 ms after which the signal comes.
+    // 640k points: the run lasts seconds, well past the 300 ms after which the signal comes.
     let dir = scratch("interrupted");
     let input = grid_xyz(&dir, "grid.xyz", 800);
     let existing = dir.join("mesh.ply");
     std::fs::write(&existing, b"precious").unwrap();
     for signal in ["INT", "TERM", "KILL"] {
+        if signal == "INT" && sigint_ignored() {
+            // A shell without job control starts background jobs with SIGINT ignored, and the
+            // child inherits that: lot would not even see the signal.
+            eprintln!("SKIPPED SIGINT: ignored by whoever started this test run");
+            continue;
+        }
         let mut child = Command::new(env!("CARGO_BIN_EXE_lot"))
             .args([
                 input.to_str().unwrap(),

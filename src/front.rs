@@ -8,7 +8,7 @@
 //! every queue entry is paid for by a triangle and the loop is O(k·n).
 
 use crate::Error;
-use crate::geometry::{min_max_angle, triangles_intersect};
+use crate::geometry::{min_max_angle, triangles_intersect_f64};
 use crate::knn::Neighbours;
 use crate::mesh::{Mesh, NONE, PatchEffect};
 use crate::progress::{Stage, Ticker};
@@ -84,6 +84,8 @@ pub(crate) struct Builder<'a> {
     /// Free angle under which a front vertex is closed by its ear before anything else.
     pub ear_angle: f32,
     pub pos: &'a [Vec3],
+    /// The caller's coordinates of the same points, for the intersection guard.
+    pub exact: &'a [glam::DVec3],
     pub nbrs: &'a Neighbours,
     /// False for points merged into another: never meshed.
     pub alive: &'a [bool],
@@ -113,6 +115,7 @@ pub(crate) struct Builder<'a> {
 impl<'a> Builder<'a> {
     pub(crate) fn new(
         pos: &'a [Vec3],
+        exact: &'a [glam::DVec3],
         nbrs: &'a Neighbours,
         alive: &'a [bool],
         rules: Rules,
@@ -130,6 +133,7 @@ impl<'a> Builder<'a> {
             dead: Vec::new(),
             ear_angle: EAR_ANGLE_DEG.to_radians(),
             pos,
+            exact,
             nbrs,
             alive,
             rules,
@@ -308,10 +312,10 @@ impl<'a> Builder<'a> {
             for b in &patch[i + 1..] {
                 let shared = crate::geometry::shared_corners(a, b);
                 let (pa, pb) = (
-                    a.map(|v| self.pos[v as usize]),
-                    b.map(|v| self.pos[v as usize]),
+                    a.map(|v| self.exact[v as usize]),
+                    b.map(|v| self.exact[v as usize]),
                 );
-                if triangles_intersect(pa, pb, &shared) {
+                if triangles_intersect_f64(pa, pb, &shared) {
                     return true;
                 }
             }
@@ -384,8 +388,9 @@ impl<'a> Builder<'a> {
             }
             for t in patch {
                 let shared = crate::geometry::shared_corners(t, &other);
-                let p = t.map(|v| self.pos[v as usize]);
-                if triangles_intersect(p, q, &shared) {
+                let p = t.map(|v| self.exact[v as usize]);
+                let q = other.map(|v| self.exact[v as usize]);
+                if triangles_intersect_f64(p, q, &shared) {
                     self.last_blocker = tri;
                     return true;
                 }

@@ -104,8 +104,17 @@ const EPS: f64 = 1e-10;
 /// Whether triangles `a` and `b` intersect other than in the vertices (given by index) they
 /// share. `shared` lists pairs (i, j) with `a[i] == b[j]` as mesh vertices.
 pub(crate) fn triangles_intersect(a: [Vec3; 3], b: [Vec3; 3], shared: &[(usize, usize)]) -> bool {
-    let a = [d(a[0]), d(a[1]), d(a[2])];
-    let b = [d(b[0]), d(b[1]), d(b[2])];
+    triangles_intersect_f64(a.map(d), b.map(d), shared)
+}
+
+/// `triangles_intersect` on f64 corners (the growth's guard passes the caller's coordinates:
+/// a contact that is exact in the file must not be separated by the rounding of the centred
+/// f32 copy the rest of the geometry uses).
+pub(crate) fn triangles_intersect_f64(
+    a: [DVec3; 3],
+    b: [DVec3; 3],
+    shared: &[(usize, usize)],
+) -> bool {
     match shared.len() {
         0 => disjoint_triangles_intersect(a, b),
         1 => vertex_sharing_triangles_overlap(a, b, shared[0]),

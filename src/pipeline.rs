@@ -137,13 +137,29 @@ fn run_stages(
 
     rep.force(Stage::Growth, 0.0)?;
     let rules = Rules::from_params(params);
-    let mut b = Builder::new(&pos, &nbrs, &alive, rules);
+    // The intersection guard decides on the caller's own coordinates (see `Builder::exact`).
+    let exact: Vec<glam::DVec3> = caller
+        .iter()
+        .map(|&c| glam::DVec3::from_array(source.point(c as usize)))
+        .collect();
+    let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
     b.hole_edges = params.max_hole_edges;
     let mut seeds = 0usize;
     // The paper's single front (no re-seeding) is grown as one; otherwise the tiles first, in
     // parallel, then the seams between them from the front their union leaves.
     if params.reseed && tiles.len() > 1 {
-        let grown = tiles::grow_tiles(&tiles, &pos, &nbrs, &alive, params, workers, &mut rep)?;
+        let grown = tiles::grow_tiles(
+            &tiles,
+            &tiles::Points {
+                pos: &pos,
+                exact: &exact,
+                nbrs: &nbrs,
+                alive: &alive,
+            },
+            params,
+            workers,
+            &mut rep,
+        )?;
         seeds += grown.seeds;
         b.insert_grown(&grown.triangles);
         drop(grown);

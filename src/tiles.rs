@@ -38,6 +38,16 @@ pub(crate) const TILE_POINTS: usize = 1 << 15;
 /// within two neighbour hops of each other, near enough to agree on orientation.
 const CORE_MARGIN: f32 = 0.5;
 
+/// The points the tiles are cut from: positions, the caller's coordinates (for the
+/// intersection guard), neighbours and which points may be meshed.
+#[derive(Clone, Copy)]
+pub(crate) struct Points<'a> {
+    pub pos: &'a [Vec3],
+    pub exact: &'a [glam::DVec3],
+    pub nbrs: &'a Neighbours,
+    pub alive: &'a [bool],
+}
+
 /// What the tiles grew: triangles (cloud indices) in tile order, and the seeds they used.
 pub(crate) struct Grown {
     pub triangles: Vec<[u32; 3]>,
@@ -50,13 +60,12 @@ pub(crate) struct Grown {
 /// callback is not `Send`) and passes a cancel on to the tiles.
 pub(crate) fn grow_tiles(
     tiles: &[Tile],
-    pos: &[Vec3],
-    nbrs: &Neighbours,
-    alive: &[bool],
+    cloud: &Points,
     params: &crate::Params,
     workers: &Workers,
     rep: &mut Reporter,
 ) -> Result<Grown, Error> {
+    let Points { pos, nbrs, .. } = *cloud;
     let cancel = AtomicBool::new(false);
     let done = AtomicUsize::new(0);
     let total = pos.len().max(1);
@@ -66,7 +75,7 @@ pub(crate) fn grow_tiles(
                 tiles
                     .par_iter()
                     .map(|tile| {
-                        let grown = grow_tile(tile, pos, nbrs, alive, params, &cancel);
+                        let grown = grow_tile(tile, cloud, params, &cancel);
                         done.fetch_add((tile.end - tile.start) as usize, Ordering::Relaxed);
                         grown
                     })
@@ -112,12 +121,16 @@ pub(crate) fn grow_tiles(
 /// zero and their neighbour lists cut to the tile.
 fn grow_tile(
     tile: &Tile,
-    pos: &[Vec3],
-    nbrs: &Neighbours,
-    alive: &[bool],
+    cloud: &Points,
     params: &crate::Params,
     cancel: &AtomicBool,
 ) -> Result<Grown, Error> {
+    let Points {
+        pos,
+        exact,
+        nbrs,
+        alive,
+    } = *cloud;
     let (start, end) = (tile.start as usize, tile.end as usize);
     let k = nbrs.k;
     let local_pos = &pos[start..end];
@@ -141,7 +154,13 @@ fn grow_tile(
                 .is_some_and(|&j| CORE_MARGIN * pos[j as usize].distance(p) < wall);
     }
     let local_nbrs = Neighbours { k, ids };
-    let mut b = Builder::new(local_pos, &local_nbrs, &core, Rules::from_params(params));
+    let mut b = Builder::new(
+        local_pos,
+        &exact[start..end],
+        &local_nbrs,
+        &core,
+        Rules::from_params(params),
+    );
     b.hole_edges = params.max_hole_edges;
     let mut ticker = CancelFlag(cancel);
     let mut seeds = 0;

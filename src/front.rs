@@ -386,10 +386,10 @@ impl<'a> Builder<'a> {
             if qlo.cmpgt(hi).any() || qhi.cmplt(lo).any() {
                 continue;
             }
+            let q = other.map(|v| self.exact[v as usize]);
             for t in patch {
                 let shared = crate::geometry::shared_corners(t, &other);
                 let p = t.map(|v| self.exact[v as usize]);
-                let q = other.map(|v| self.exact[v as usize]);
                 if triangles_intersect_f64(p, q, &shared) {
                     self.last_blocker = tri;
                     return true;
@@ -402,10 +402,7 @@ impl<'a> Builder<'a> {
     /// Adds a valid patch and queues the front edges around it.
     pub(crate) fn add_patch(&mut self, patch: &[[u32; 3]]) {
         self.mesh.apply_patch(patch, self.pos);
-        for t in patch {
-            self.components.union(t[0], t[1]);
-            self.components.union(t[1], t[2]);
-        }
+        self.join_components(patch);
         for t in patch {
             for &x in t {
                 if self.mesh.on_front(x) {
@@ -422,14 +419,18 @@ impl<'a> Builder<'a> {
     /// Takes in triangles grown elsewhere (the tiles') and queues their front.
     pub(crate) fn insert_grown(&mut self, tris: &[[u32; 3]]) {
         self.mesh.insert_grown(tris, self.pos);
-        for t in tris {
-            self.components.union(t[0], t[1]);
-            self.components.union(t[1], t[2]);
-        }
+        self.join_components(tris);
         for v in 0..self.pos.len() as u32 {
             if self.mesh.on_front(v) {
                 self.enqueue(v);
             }
+        }
+    }
+
+    fn join_components(&mut self, tris: &[[u32; 3]]) {
+        for t in tris {
+            self.components.union(t[0], t[1]);
+            self.components.union(t[1], t[2]);
         }
     }
 

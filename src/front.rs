@@ -416,6 +416,13 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// Puts back a triangle the hole stage took out and could not use: the mesh is as before,
+    /// and nothing is queued (the front there did not change).
+    pub(crate) fn restore_triangle(&mut self, tri: [u32; 3]) {
+        debug_assert!(self.mesh.check_patch(&[tri]).is_some());
+        self.mesh.apply_patch(&[tri], self.pos);
+    }
+
     /// Takes in triangles grown elsewhere (the tiles') and queues their front.
     pub(crate) fn insert_grown(&mut self, tris: &[[u32; 3]]) {
         self.mesh.insert_grown(tris, self.pos);

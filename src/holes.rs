@@ -58,7 +58,10 @@ pub(crate) fn close_holes(
             continue; // too long, or already changed by the repair of a neighbouring loop
         }
         b.last_blocker = NONE;
-        if fill(b, &lp) || repair_and_fill(b, &lp, max_edges, rep)? {
+        if fill(b, &lp)
+            || widen_and_fill(b, &lp, max_edges)
+            || repair_and_fill(b, &lp, max_edges, rep)?
+        {
             closed += 1;
         }
     }
@@ -68,6 +71,83 @@ pub(crate) fn close_holes(
 /// The fillers in order: the fan from an enclosed point, the whole-loop triangulation, ears.
 fn fill(b: &mut Builder, lp: &[u32]) -> bool {
     fill_around_a_point(b, lp) || triangulate_loop(b, lp) || close_loop(b, lp.to_vec())
+}
+
+/// Triangles a loop may take from the mesh around it before the widened loop is filled.
+const MAX_WIDENING: usize = 3;
+
+/// A loop with no acceptable triangulation of its own, most often a sliver (a vertex lying on
+/// the segment between its neighbours, where two parts of the front met edge to vertex): it
+/// is widened by taking in the triangle across one of its edges, whose apex joins the loop,
+/// and the widened loop is filled as a whole, which re-triangulates that triangle with the
+/// hole (for the sliver: the flat vertex joined to the apex). At each depth every loop edge is
+/// tried, longest first (a flat vertex lies against the longest edge); when none works the
+/// longest stays taken and the next depth tries again, up to `MAX_WIDENING` triangles. Nothing
+/// changes unless a filler closes the widened loop: the taken triangles are put back.
+fn widen_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize) -> bool {
+    let mut lp = lp.to_vec();
+    let mut taken: Vec<[u32; 3]> = Vec::new();
+    while taken.len() < MAX_WIDENING && lp.len() < max_edges.max(3) {
+        let gaps = widenable_edges(b, &lp);
+        let Some(&longest) = gaps.first() else {
+            break;
+        };
+        for &i in &gaps {
+            let Some((wider, tri)) = take_in(b, &lp, i) else {
+                continue;
+            };
+            b.last_blocker = NONE;
+            // Only the fillers that change nothing when they fail: ear clipping may stop
+            // half-way.
+            if fill_around_a_point(b, &wider) || triangulate_loop(b, &wider) {
+                return true;
+            }
+            b.restore_triangle(tri);
+        }
+        let Some((wider, tri)) = take_in(b, &lp, longest) else {
+            break;
+        };
+        taken.push(tri);
+        lp = wider;
+    }
+    // Put back what was taken, last first: each re-closes the front edges its removal opened.
+    // Unlike a single try's, these are queued, so the repair that comes next regrows there too.
+    for tri in taken.into_iter().rev() {
+        b.add_patch(&[tri]);
+    }
+    false
+}
+
+/// Removes the triangle across loop edge `i`; returns the widened loop and the triangle.
+fn take_in(b: &mut Builder, lp: &[u32], i: usize) -> Option<(Vec<u32>, [u32; 3])> {
+    let t = b.mesh.front_tri[lp[i] as usize];
+    let tri = b.mesh.tris[t as usize];
+    let apex = b.mesh.front_apex(lp[i]);
+    if !b.mesh.remove_triangle(t) {
+        return None;
+    }
+    let mut wider = lp.to_vec();
+    wider.insert(i + 1, apex);
+    Some((wider, tri))
+}
+
+/// The loop edges whose triangle can be taken in (its apex is interior, so the widened loop
+/// stays simple), longest first, by their index in the loop.
+fn widenable_edges(b: &Builder, lp: &[u32]) -> Vec<usize> {
+    let n = lp.len();
+    let mut gaps: Vec<(f32, usize)> = (0..n)
+        .filter_map(|i| {
+            let (u, v) = (lp[i], lp[(i + 1) % n]);
+            if b.mesh.next[u as usize] != v {
+                return None;
+            }
+            let apex = b.mesh.front_apex(u);
+            (apex != NONE && b.mesh.is_interior(apex))
+                .then(|| (b.pos[u as usize].distance_squared(b.pos[v as usize]), i))
+        })
+        .collect();
+    gaps.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    gaps.into_iter().map(|(_, i)| i).collect()
 }
 
 /// Free angle (degrees) above which a loop vertex is a spike: a sliver poking into the hole,

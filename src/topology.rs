@@ -19,6 +19,8 @@ pub struct MeshReport {
     /// Vertices whose triangles form more than one fan (bowties).
     pub non_manifold_vertices: usize,
     pub boundary_loops: usize,
+    /// Edges of the longest boundary loop (0 when closed).
+    pub longest_boundary_loop: usize,
     /// Connected components (through shared vertices).
     pub components: usize,
     /// V − E + F over used vertices.
@@ -130,15 +132,17 @@ pub fn analyze(n: usize, triangles: &[[u32; 3]]) -> MeshReport {
     roots.dedup();
     r.components = roots.len();
     r.euler_characteristic = r.used_vertices as i64 - r.edges as i64 + good.len() as i64;
-    r.boundary_loops = count_loops(&mut boundary);
+    (r.boundary_loops, r.longest_boundary_loop) = count_loops(&mut boundary);
     r
 }
 
-/// Counts cycles of boundary half-edges, following at each vertex the edges that leave it.
-fn count_loops(boundary: &mut [(u32, u32)]) -> usize {
+/// Counts cycles of boundary half-edges, following at each vertex the edges that leave it;
+/// returns the count and the length of the longest.
+fn count_loops(boundary: &mut [(u32, u32)]) -> (usize, usize) {
     boundary.sort_unstable();
     let mut taken = vec![false; boundary.len()];
     let mut loops = 0;
+    let mut longest = 0;
     for s in 0..boundary.len() {
         if taken[s] {
             continue;
@@ -146,8 +150,10 @@ fn count_loops(boundary: &mut [(u32, u32)]) -> usize {
         loops += 1;
         let start = boundary[s].0;
         let mut e = s;
+        let mut length = 0;
         loop {
             taken[e] = true;
+            length += 1;
             let to = boundary[e].1;
             if to == start {
                 break;
@@ -161,8 +167,9 @@ fn count_loops(boundary: &mut [(u32, u32)]) -> usize {
                 None => break,
             }
         }
+        longest = longest.max(length);
     }
-    loops
+    (loops, longest)
 }
 
 /// Counts pairs of triangles that intersect other than in the vertices and edges they share
@@ -251,7 +258,7 @@ mod tests {
         let bowtie = [[0, 1, 2], [0, 3, 4]];
         let r = analyze(5, &bowtie);
         assert_eq!(r.non_manifold_vertices, 1);
-        assert_eq!(r.boundary_loops, 2);
+        assert_eq!((r.boundary_loops, r.longest_boundary_loop), (2, 3));
         let flipped = [[0, 1, 2], [0, 1, 3]];
         assert_eq!(analyze(4, &flipped).inconsistent_edges, 1);
         let fin = [[0, 1, 2], [1, 0, 3], [0, 1, 4]];

@@ -16,13 +16,14 @@ fn run(points: &[[f32; 3]], threads: usize) -> lot::Triangulation {
 
 /// A seam left open, or two tiles facing opposite ways (whose fronts can never be joined),
 /// shows as long loops along the tile faces and as separate components; what may remain are
-/// the few-edge holes any front leaves where it meets itself.
+/// the holes any front leaves where it meets itself, a few tens of edges at most, while a seam
+/// runs along a tile face of hundreds.
 fn assert_seams_closed(points: &[[f32; 3]], mesh: &lot::Triangulation) -> MeshReport {
     let report = assert_clean(points, mesh);
     assert_eq!(mesh.summary.components, 1, "{:?}", mesh.summary);
     assert!(used_share(mesh) >= 0.998, "used {}", used_share(mesh));
     assert!(
-        report.boundary_edges <= 8 * report.boundary_loops,
+        report.longest_boundary_loop <= 2 * Params::default().max_hole_edges,
         "long loops: {report:?}"
     );
     assert!(

@@ -20,10 +20,14 @@ use std::collections::VecDeque;
 /// Largest angle allowed in the second triangle of a gluing patch (the ear that keeps the
 /// glued vertex manifold): it is not chosen by the rules, so it gets this shape bound instead.
 const MAX_EAR_ANGLE_DEG: f32 = 150.0;
-/// Free angle (degrees) under which a front vertex is closed by its ear first.
-pub(crate) const EAR_ANGLE_DEG: f32 = 80.0;
-/// The same in the relaxed pass, which closes the notches the strict pass left.
-pub(crate) const RELAXED_EAR_ANGLE_DEG: f32 = 130.0;
+/// Free angle (degrees) under which a front vertex is closed by its ear first, before the
+/// candidates of its edges compete: the angle of an equilateral triangle, below which any
+/// other triangle on either edge would leave a still narrower notch. A wider threshold makes
+/// slivers: an ear is not chosen by the score, and a wide ear between edges of unequal length
+/// has a small angle opposite the short one.
+pub(crate) const EAR_ANGLE_DEG: f32 = 60.0;
+/// The same in the crease pass, which closes the notches the other passes left.
+pub(crate) const CREASE_EAR_ANGLE_DEG: f32 = 130.0;
 /// Fold allowed between an ear and its two neighbours.
 const MAX_EAR_FOLD_DEG: f32 = 90.0;
 /// How many of the best-scored candidates of an edge are tried against topology and the
@@ -49,7 +53,7 @@ pub(crate) struct PatchLimits {
     pub wide_guard: bool,
 }
 
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 enum Pass {
     Relaxed,
     Crease,
@@ -90,13 +94,16 @@ pub(crate) struct Builder<'a> {
     /// False for points merged into another: never meshed.
     pub alive: &'a [bool],
     pub rules: Rules,
+    /// While set, a front edge whose best candidate under `rules` breaks these stricter rules
+    /// waits for a later pass instead of taking the best candidate that keeps them.
+    gate: Option<Rules>,
     pub mesh: Mesh,
     vstamp: Vec<u32>,
     tstamp: Vec<u32>,
     stamp: u32,
     queue: VecDeque<u32>,
     queued: Vec<bool>,
-    scratch: Vec<(f32, u32, Vec3)>,
+    scratch: Vec<(f32, u32, bool)>,
     near: Vec<u32>,
     corners: Vec<u32>,
     /// The connected components of the mesh so far (patches only ever join them).
@@ -137,6 +144,7 @@ impl<'a> Builder<'a> {
             nbrs,
             alive,
             rules,
+            gate: None,
             mesh: Mesh::new(n),
             vstamp: vec![0; n],
             tstamp: Vec::new(),
@@ -480,6 +488,20 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
+    /// Whether an edge a–c joins neighbours: one of the two is within the other's k-nearest
+    /// radius. The distance rules are relative to the edge being expanded, so on their own
+    /// they let edge lengths grow step after step (a front can zip across an opening with
+    /// ever longer triangles); this bound is relative to the sampling, whatever its density.
+    fn within_reach(&self, a: u32, c: u32) -> bool {
+        let radius = |p: u32| {
+            self.nbrs.of(p).last().map_or(0.0, |&q| {
+                self.pos[p as usize].distance_squared(self.pos[q as usize])
+            })
+        };
+        let d = self.pos[a as usize].distance_squared(self.pos[c as usize]);
+        d <= radius(a) || d <= radius(c)
+    }
+
     /// Tries to expand the front edge u→next[u]; returns whether a patch was added.
     fn expand(&mut self, u: u32) -> bool {
         if self.close_ear_at_ends(u) {
@@ -508,8 +530,14 @@ impl<'a> Builder<'a> {
             if c == w {
                 continue;
             }
-            if let Some(s) = self.rules.evaluate(pu, pv, pc, n_old) {
-                cands.push((s.score, c, s.normal));
+            if let Some(s) = self.rules.evaluate(pu, pv, pc, n_old)
+                && self.within_reach(u, c)
+                && self.within_reach(v, c)
+            {
+                let allowed = self
+                    .gate
+                    .is_none_or(|g| g.evaluate(pu, pv, pc, n_old).is_some());
+                cands.push((s.score, c, allowed));
             }
         }
         self.around_edge = (u, v);
@@ -518,7 +546,10 @@ impl<'a> Builder<'a> {
         let limits = self.growth_limits();
         let mut added = false;
         let mut split_tried = NONE;
-        for &(_, c, _) in cands.iter().take(MAX_TRIES_PER_EDGE) {
+        for &(_, c, allowed) in cands.iter().take(MAX_TRIES_PER_EDGE) {
+            if !allowed {
+                break;
+            }
             if let Some(patch) = self.patch_for(u, v, c, limits) {
                 self.add_patch(&patch);
                 added = true;
@@ -561,7 +592,7 @@ impl<'a> Builder<'a> {
     /// again once covered, so the edge waits for another move instead.
     fn covered_point(&self, t: [u32; 3], front_too: bool) -> Option<u32> {
         let [u, v, c] = t;
-        let under = Under::new(t.map(|i| self.pos[i as usize]));
+        let under = self.under(t);
         if front_too && (u, v) == self.around_edge {
             // A triangle on the edge whose candidates are being tried: N(u) ∪ N(v) was
             // gathered with its status, only N(c) is left to read.
@@ -600,8 +631,18 @@ impl<'a> Builder<'a> {
     /// Whether point `x` lies under triangle `t` and may not be covered (see `covered_point`).
     fn point_under(&self, t: [u32; 3], x: u32, front_too: bool) -> bool {
         !t.contains(&x)
-            && Under::new(t.map(|i| self.pos[i as usize])).holds(self.pos[x as usize])
+            && self.under(t).holds(self.pos[x as usize])
             && self.may_not_be_covered(x, front_too)
+    }
+
+    /// The prism of triangle `t` for the covering guard, wider across the edges the mesh does
+    /// not have yet (see `Under`).
+    fn under(&self, t: [u32; 3]) -> Under {
+        let new_edge = |i: usize| !self.mesh.edge_exists(t[i], t[(i + 1) % 3]);
+        Under::new(
+            t.map(|i| self.pos[i as usize]),
+            [new_edge(0), new_edge(1), new_edge(2)],
+        )
     }
 
     fn may_not_be_covered(&self, x: u32, front_too: bool) -> bool {
@@ -721,9 +762,14 @@ impl<'a> Builder<'a> {
     }
 
     /// Grows the current front to exhaustion in three passes: the paper's rules, then the
-    /// relaxed distance band over the edges the first pass left, then the crease rules over
-    /// what is still open. Each pass revisits only the dead edges of the one before, so the
-    /// cost stays proportional to the triangles made, however many seeds there are.
+    /// relaxed rules over the edges the first pass left, then the crease rules over what is
+    /// still open. In the first pass the candidates are scored under the relaxed rules and an
+    /// edge whose best candidate breaks the paper's waits for the second pass: taking the best
+    /// of those that keep them instead (a candidate the circle through u, v and the best one
+    /// would hold) makes a needle or a sliver where a random sampling has a Delaunay triangle
+    /// with an obtuse or a flat apex, and every later triangle around it inherits the damage.
+    /// Each pass revisits only the dead edges of the one before, so the cost stays
+    /// proportional to the triangles made, however many seeds there are.
     pub(crate) fn grow_all_passes(
         &mut self,
         reporter: &mut dyn Ticker,
@@ -732,13 +778,18 @@ impl<'a> Builder<'a> {
         let strict = self.rules;
         let strict_ears = self.ear_angle;
         self.dead.clear();
+        self.rules = strict.relaxed();
+        self.gate = Some(strict);
         self.grow(reporter, 0, total)?;
+        self.gate = None;
         for pass in [Pass::Relaxed, Pass::Crease] {
             self.rules = match pass {
                 Pass::Relaxed => strict.relaxed(),
                 Pass::Crease => strict.crease(),
             };
-            self.ear_angle = RELAXED_EAR_ANGLE_DEG.to_radians();
+            if pass == Pass::Crease {
+                self.ear_angle = CREASE_EAR_ANGLE_DEG.to_radians();
+            }
             for u in std::mem::take(&mut self.dead) {
                 if self.mesh.on_front(u) {
                     self.enqueue(u);
@@ -753,20 +804,32 @@ impl<'a> Builder<'a> {
     }
 }
 
+/// Slope of the wedge beyond a new edge (see `Under`): tan 14°, enough for the ridge between
+/// two triangles folded by up to ~28°, little enough not to claim the points a curved or noisy
+/// surface puts just beyond the edge, which the next triangle across it meshes.
+const WEDGE_SLOPE: f32 = 0.25;
+
 /// The prism over a triangle in which a point counts as lying under it: within half the
-/// triangle's longest edge of its plane, and strictly inside its three edges in projection.
+/// triangle's longest edge of its plane, and in projection strictly inside its edges that
+/// the mesh already has; beyond an edge it would add, the prism widens into a shallow wedge. A
+/// point on a new edge, or above it where the surface bends (over the ridge between this
+/// triangle and the next one across that edge, which projects outside both), is under it:
+/// otherwise the two would sandwich it, never meshed.
 struct Under {
     corners: [Vec3; 3],
+    /// Per edge (corner i to i + 1): the signed area a point must exceed to be inside it.
+    inside: [f32; 3],
+    /// Per edge: its length if new (the wedge's slope), else 0.
+    wedge: [f32; 3],
     normal: Vec3,
     depth: f32,
-    margin: f32,
     /// A sphere around the prism, for a quick rejection of the many points far from it.
     centre: Vec3,
     radius2: f32,
 }
 
 impl Under {
-    fn new(corners: [Vec3; 3]) -> Under {
+    fn new(corners: [Vec3; 3], new_edges: [bool; 3]) -> Under {
         let [a, b, d] = corners;
         let scale = (b - a).length().max((d - a).length()).max((d - b).length());
         let centre = (a + b + d) / 3.0;
@@ -775,11 +838,20 @@ impl Under {
             .max(centre.distance_squared(b))
             .max(centre.distance_squared(d));
         let depth = 0.5 * scale;
+        let margin = 1e-4 * scale * scale;
+        let edges = [b - a, d - b, a - d];
         Under {
             corners,
+            inside: new_edges.map(|new| if new { -margin } else { margin }),
+            wedge: [0, 1, 2].map(|i| {
+                if new_edges[i] {
+                    WEDGE_SLOPE * edges[i].length()
+                } else {
+                    0.0
+                }
+            }),
             normal: crate::geometry::triangle_normal(a, b, d),
             depth,
-            margin: 1e-4 * scale * scale,
             centre,
             // Slack for rounding: the exact test below decides.
             radius2: (spread2 + depth * depth) * (1.0 + 1e-4),
@@ -797,6 +869,9 @@ impl Under {
         }
         let q = x - self.normal * off;
         let e = |p: Vec3, r: Vec3| (r - p).cross(q - p).dot(self.normal);
-        e(a, b) > self.margin && e(b, d) > self.margin && e(d, a) > self.margin
+        let h = off.abs();
+        e(a, b) > self.inside[0] - h * self.wedge[0]
+            && e(b, d) > self.inside[1] - h * self.wedge[1]
+            && e(d, a) > self.inside[2] - h * self.wedge[2]
     }
 }

@@ -25,6 +25,11 @@ pub(crate) const FOLD_WEIGHT: f32 = 0.5;
 
 /// Rounding slack on rule 3, in units of the edge length: a right angle stays a right angle.
 const RIGHT_ANGLE_SLACK: f32 = 1e-5;
+/// Rule 3 of the relaxed pass: the candidate may project up to half the edge's length beyond
+/// either end (a base angle up to 120° at the height of an equilateral apex). A random
+/// sampling's Delaunay triangles have an obtuse angle about half the time; refused, the front
+/// must take a worse candidate there or leave the edge open.
+const RELAXED_OVERHANG: f32 = 0.5;
 
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Rules {
@@ -33,6 +38,9 @@ pub(crate) struct Rules {
     pub max_height: f32,
     /// Smallest angle the new triangle may have (radians; 0 in the paper's rules).
     pub min_angle: f32,
+    /// How far beyond the edge's ends the candidate may project, in units of the edge length
+    /// (rule 3; the paper allows none, beyond rounding).
+    pub overhang: f32,
 }
 
 /// Largest fold of the crease pass (degrees): a 90° CAD edge meshed with one triangle on each
@@ -44,7 +52,6 @@ pub(crate) const CREASE_MIN_ANGLE_DEG: f32 = 25.0;
 /// A candidate that passed the geometric rules.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Scored {
-    pub normal: Vec3,
     pub score: f32,
 }
 
@@ -55,6 +62,7 @@ impl Rules {
             min_height: p.min_edge_distance_ratio,
             max_height: p.max_edge_distance_ratio,
             min_angle: 0.0,
+            overhang: RIGHT_ANGLE_SLACK,
         }
     }
 
@@ -73,12 +81,15 @@ impl Rules {
     /// The rules of the second pass over edges the strict pass left open: the distance band
     /// widened to [k1/4, 2·k2] (the paper's 1/3..3 cannot mesh a sampling whose spacing is
     /// anisotropic by more than 3:1, like the rings near the poles of a latitude–longitude grid,
-    /// where the fan around the pole has height/edge ratios of 0.3 and 3.2), folds and obtuse
-    /// projections still refused.
+    /// where the fan around the pole has height/edge ratios of 0.3 and 3.2) and projections
+    /// allowed `RELAXED_OVERHANG` beyond the edge; folds still refused. The builder also keeps
+    /// every new edge between k-nearest neighbours, which stops the wider band from reaching
+    /// across an opening.
     pub(crate) fn relaxed(self) -> Rules {
         Rules {
             min_height: self.min_height * 0.25,
             max_height: self.max_height * 2.0,
+            overhang: RELAXED_OVERHANG,
             ..self
         }
     }
@@ -94,7 +105,7 @@ impl Rules {
         let t = cu.dot(e) / len2;
         // Rule 3: no obtuse base angle (the paper removes candidates whose dot product is
         // negative; a right angle, as on a square grid, is kept).
-        if !(-RIGHT_ANGLE_SLACK..=1.0 + RIGHT_ANGLE_SLACK).contains(&t) {
+        if !(-self.overhang..=1.0 + self.overhang).contains(&t) {
             return None;
         }
         // Rule 2: distance to the edge (its height, since the projection is inside).
@@ -115,7 +126,6 @@ impl Rules {
         }
         let fold = crate::geometry::acos_approx(cos);
         Some(Scored {
-            normal,
             score: angle_at(c, u, v) - FOLD_WEIGHT * fold,
         })
     }

@@ -15,6 +15,7 @@
 //! assert_eq!(mesh.triangles.len(), 162); // a 10 × 10 grid: 2 · 9 · 9 triangles
 //! ```
 
+pub mod angles;
 mod cloud;
 mod dedup;
 mod error;

@@ -247,6 +247,9 @@ fn stats_are_human_readable_and_json_is_one_object() {
         "seeds",
         "holes closed",
         "unused points",
+        "min angle mean",
+        "min angle < 10°",
+        "max angle > 120°",
         "time read",
         "time write",
         "time total",
@@ -273,6 +276,22 @@ fn stats_are_human_readable_and_json_is_one_object() {
     ] {
         assert!(report[key].is_u64(), "{key}: {report}");
     }
+    // A gently curved square grid meshes as its squares' halves: 45° smallest angles, no
+    // slivers, and the histogram accounts for every triangle.
+    let angles = &report["min_angle_deg"];
+    let histogram: Vec<u64> = angles["histogram"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(
+        histogram.iter().sum::<u64>(),
+        report["triangles"].as_u64().unwrap()
+    );
+    assert_eq!(angles["share_below"]["10"].as_f64(), Some(0.0), "{report}");
+    let mean = angles["mean"].as_f64().unwrap();
+    assert!((40.0..=46.0).contains(&mean), "{report}");
     assert!(stderr(&out).contains("time total"));
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -525,6 +525,10 @@ struct Report<'a> {
 }
 
 impl Report<'_> {
+    fn angles(&self) -> lot::angles::AngleStats {
+        lot::angles::angle_stats(&self.cloud.positions, &self.mesh.triangles)
+    }
+
     fn json(&self) -> String {
         let s = &self.mesh.summary;
         let mut times = serde_json::Map::new();
@@ -534,6 +538,11 @@ impl Report<'_> {
         }
         times.insert("write".into(), self.write.as_secs_f64().into());
         times.insert("total".into(), self.total.as_secs_f64().into());
+        let a = self.angles();
+        let mut below = serde_json::Map::new();
+        for (bin, edge) in lot::angles::MIN_ANGLE_BINS_DEG.iter().enumerate() {
+            below.insert(edge.to_string(), a.share_below(bin).into());
+        }
         serde_json::json!({
             "input": self.input.to_string_lossy(),
             "output": self.output.to_string_lossy(),
@@ -549,6 +558,12 @@ impl Report<'_> {
             "seeds": s.seeds,
             "holes_closed": s.holes_closed,
             "unused_points": s.unused_points,
+            "min_angle_deg": {
+                "mean": a.mean_min_angle_deg,
+                "share_below": below,
+                "histogram": a.min_angle_histogram,
+            },
+            "share_max_angle_over_120": a.max_angle_over_120 as f64 / a.triangles.max(1) as f64,
             "seconds": times,
         })
         .to_string()
@@ -570,6 +585,15 @@ impl Report<'_> {
         line("seeds", s.seeds.to_string());
         line("holes closed", s.holes_closed.to_string());
         line("unused points", s.unused_points.to_string());
+        let a = self.angles();
+        let pct = |x: f64| format!("{:.2}%", 100.0 * x);
+        line("min angle mean", format!("{:.1}°", a.mean_min_angle_deg));
+        for bin in 0..3 {
+            let edge = lot::angles::MIN_ANGLE_BINS_DEG[bin];
+            line(&format!("min angle < {edge}°"), pct(a.share_below(bin)));
+        }
+        let obtuse = a.max_angle_over_120 as f64 / a.triangles.max(1) as f64;
+        line("max angle > 120°", pct(obtuse));
         line("time read", ms(self.read));
         for (stage, time) in &s.stage_times {
             line(&format!("time {}", stage.name()), ms(*time));

@@ -169,13 +169,14 @@ fn an_interrupted_run_leaves_nothing() {
             eprintln!("SKIPPED SIGINT: ignored by whoever started this test run");
             continue;
         }
-        let mut child = Command::new(env!("CARGO_BIN_EXE_lot"))
+        let child = Command::new(env!("CARGO_BIN_EXE_lot"))
             .args([
                 input.to_str().unwrap(),
                 "-o",
                 existing.to_str().unwrap(),
                 "-q",
             ])
+            .stderr(std::process::Stdio::piped())
             .spawn()
             .unwrap();
         std::thread::sleep(std::time::Duration::from_millis(300));
@@ -184,8 +185,15 @@ fn an_interrupted_run_leaves_nothing() {
             .status()
             .unwrap();
         assert!(killed.success());
-        let status = child.wait().unwrap();
+        let out = child.wait_with_output().unwrap();
+        let status = out.status;
         assert!(!status.success(), "SIGNAL {signal}: the run finished first");
+        if signal != "KILL" {
+            // Caught: the run cancels itself, says so, and exits as a shell reports SIGINT.
+            assert_eq!(status.code(), Some(130), "SIG{signal}");
+            let message = String::from_utf8_lossy(&out.stderr);
+            assert!(message.contains("interrupted"), "SIG{signal}: {message}");
+        }
         assert_eq!(
             std::fs::read(&existing).unwrap(),
             b"precious",

@@ -25,6 +25,24 @@ mod exit {
     pub const TRIANGULATION: u8 = 4;
     /// An output file could not be written (no partial file is left).
     pub const OUTPUT: u8 = 5;
+    /// Interrupted by SIGINT or SIGTERM (128 + SIGINT, as a shell reports it); nothing written.
+    pub const INTERRUPTED: u8 = 130;
+}
+
+/// Set by the SIGINT/SIGTERM handler. The triangulation polls it through its progress callback
+/// (and cancels within ~50 ms); the writer checks it before renaming its temporary files into
+/// place, so an interrupted run leaves neither a partial output nor a stray temporary file.
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+fn interrupted() -> bool {
+    INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+fn interrupted_failure() -> Failure {
+    fail(
+        exit::INTERRUPTED,
+        "interrupted; nothing written".to_string(),
+    )
 }
 
 /// Progress appears only for runs longer than this, so quick runs stay quiet.
@@ -62,7 +80,8 @@ Outputs are written to a temporary file and renamed when complete: a failed run 
 partial file, and lot refuses to write over its input.
 
 Exit codes: 0 success, 2 usage or invalid parameter, 3 input file unreadable or malformed, \
-4 triangulation failed, 5 output not written.";
+4 triangulation failed, 5 output not written, 130 interrupted (SIGINT or SIGTERM: the run \
+cancels and writes nothing).";
 
 /// The command line. Defaults of the triangulation flags come from `lot::Params::default()`.
 #[derive(Debug, Parser)]
@@ -200,6 +219,15 @@ fn fail(code: u8, message: impl Into<String>) -> Failure {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Without the handler the default action kills the process mid-write, leaving the
+    // temporary file. A second signal changes nothing: the cancel or the write ends soon.
+    if let Err(e) = ctrlc::set_handler(|| {
+        INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed);
+    }) {
+        eprintln!(
+            "lot: warning: no interrupt handler ({e}); an interrupted write may leave a temporary file"
+        );
+    }
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
@@ -238,10 +266,17 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     let mut progress = Progress::new(!cli.quiet, start);
     let result = lot::triangulate_f64(&cloud.positions, &params, &mut |stage, fraction| {
         progress.update(stage, fraction);
-        ControlFlow::Continue(())
+        if interrupted() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
     });
     let mesh = result.map_err(|e| {
         progress.clear();
+        if interrupted() {
+            return interrupted_failure();
+        }
         parameter_failure(&e).unwrap_or_else(|| {
             fail(
                 exit::TRIANGULATION,
@@ -426,6 +461,9 @@ fn write_outputs(
             Some((file, path))
         }
     };
+    if interrupted() {
+        return Err(interrupted_failure()); // the uncommitted files remove themselves
+    }
     mesh_file.commit().map_err(|e| failed(output, e))?;
     if let Some((file, path)) = status_file {
         file.commit().map_err(|e| failed(path, e))?;

@@ -94,6 +94,8 @@ pub(crate) struct Builder<'a> {
     /// False for points merged into another: never meshed.
     pub alive: &'a [bool],
     pub rules: Rules,
+    /// Per point: the squared distance to its k-th nearest neighbour (see `within_reach`).
+    reach2: Vec<f32>,
     /// While set, a front edge whose best candidate under `rules` breaks these stricter rules
     /// waits for a later pass instead of taking the best candidate that keeps them.
     gate: Option<Rules>,
@@ -144,6 +146,13 @@ impl<'a> Builder<'a> {
             nbrs,
             alive,
             rules,
+            reach2: (0..n as u32)
+                .map(|p| {
+                    nbrs.of(p)
+                        .last()
+                        .map_or(0.0, |&q| pos[p as usize].distance_squared(pos[q as usize]))
+                })
+                .collect(),
             gate: None,
             mesh: Mesh::new(n),
             vstamp: vec![0; n],
@@ -493,13 +502,8 @@ impl<'a> Builder<'a> {
     /// they let edge lengths grow step after step (a front can zip across an opening with
     /// ever longer triangles); this bound is relative to the sampling, whatever its density.
     fn within_reach(&self, a: u32, c: u32) -> bool {
-        let radius = |p: u32| {
-            self.nbrs.of(p).last().map_or(0.0, |&q| {
-                self.pos[p as usize].distance_squared(self.pos[q as usize])
-            })
-        };
         let d = self.pos[a as usize].distance_squared(self.pos[c as usize]);
-        d <= radius(a) || d <= radius(c)
+        d <= self.reach2[a as usize] || d <= self.reach2[c as usize]
     }
 
     /// Tries to expand the front edge u→next[u]; returns whether a patch was added.
@@ -542,11 +546,20 @@ impl<'a> Builder<'a> {
         }
         self.around_edge = (u, v);
         self.around_stamp = stamp;
-        cands.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         let limits = self.growth_limits();
         let mut added = false;
         let mut split_tried = NONE;
-        for &(_, c, allowed) in cands.iter().take(MAX_TRIES_PER_EDGE) {
+        for i in 0..cands.len().min(MAX_TRIES_PER_EDGE) {
+            // Best first, by selection: the first candidate is taken about nine times in ten,
+            // so sorting the whole list would be wasted.
+            let best = (i..cands.len())
+                .min_by(|&x, &y| {
+                    let (a, b) = (&cands[x], &cands[y]);
+                    b.0.total_cmp(&a.0).then(a.1.cmp(&b.1))
+                })
+                .unwrap_or(i);
+            cands.swap(i, best);
+            let (_, c, allowed) = cands[i];
             if !allowed {
                 break;
             }
@@ -638,7 +651,11 @@ impl<'a> Builder<'a> {
     /// The prism of triangle `t` for the covering guard, wider across the edges the mesh does
     /// not have yet (see `Under`).
     fn under(&self, t: [u32; 3]) -> Under {
-        let new_edge = |i: usize| !self.mesh.edge_exists(t[i], t[(i + 1) % 3]);
+        let new_edge = |i: usize| {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            // A free point has no edge: most candidates are free, so most walks are skipped.
+            !(self.mesh.in_mesh(a) && self.mesh.in_mesh(b) && self.mesh.edge_exists(a, b))
+        };
         Under::new(
             t.map(|i| self.pos[i as usize]),
             [new_edge(0), new_edge(1), new_edge(2)],

@@ -51,6 +51,10 @@ pub(crate) struct PatchLimits {
     /// Whether the intersection guard also looks one ring of triangles further: hole
     /// triangles span a loop, wider than the neighbourhoods of their own vertices.
     pub wide_guard: bool,
+    /// How far a new edge may reach, as a multiple of the k-nearest radius of the farther-
+    /// reaching of its two ends (see `within_reach`): 1 for the growth's patches, ears and glues
+    /// alike, more for the hole fillers, infinite for no bound.
+    pub edge_reach: f32,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -189,6 +193,10 @@ impl<'a> Builder<'a> {
             self.stats.refused_topology += 1;
             return false;
         };
+        if limits.edge_reach.is_finite() && !self.edges_within_reach(patch, limits.edge_reach) {
+            self.stats.refused_fold += 1;
+            return false;
+        }
         if !self.patch_geometry_ok(patch, &effect, limits) {
             self.stats.refused_fold += 1;
             return false;
@@ -472,6 +480,7 @@ impl<'a> Builder<'a> {
             guard_front_points: true,
             guard_points: true,
             wide_guard: false,
+            edge_reach: 1.0,
         }
     }
 
@@ -502,8 +511,22 @@ impl<'a> Builder<'a> {
     /// they let edge lengths grow step after step (a front can zip across an opening with
     /// ever longer triangles); this bound is relative to the sampling, whatever its density.
     fn within_reach(&self, a: u32, c: u32) -> bool {
-        let d = self.pos[a as usize].distance_squared(self.pos[c as usize]);
+        self.within_reach_by(a, c, 1.0)
+    }
+
+    fn within_reach_by(&self, a: u32, c: u32, factor: f32) -> bool {
+        let d = self.pos[a as usize].distance_squared(self.pos[c as usize]) / (factor * factor);
         d <= self.reach2[a as usize] || d <= self.reach2[c as usize]
+    }
+
+    /// Whether every edge of the patch the mesh does not have yet is within `factor` × reach.
+    fn edges_within_reach(&self, patch: &[[u32; 3]], factor: f32) -> bool {
+        patch.iter().all(|t| {
+            (0..3).all(|i| {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                self.within_reach_by(a, b, factor) || self.mesh.edge_exists(a, b)
+            })
+        })
     }
 
     /// Tries to expand the front edge u→next[u]; returns whether a patch was added.

@@ -16,6 +16,12 @@ use crate::mesh::NONE;
 use crate::progress::{Reporter, Stage};
 
 const MAX_HOLE_ANGLE_DEG: f32 = 150.0;
+/// How far a hole triangle's new edge may reach, in k-nearest radii (the growth's bound is 1):
+/// a gap in the sampling is bridged by edges a little longer than the growth's, while the
+/// opening of a real boundary (the base holes of the Stanford bunny, five to twelve spacings
+/// wide) would need longer ones. At 1 the small loops of random samplings stay open (igea 1M:
+/// 1427 loops against 230); without a bound the bunny's base holes were bridged.
+const HOLE_EDGE_REACH: f32 = 1.25;
 /// Folds allowed between a hole triangle and its neighbours: looser than the growth rule, since
 /// a hole on a curved part must bend to close.
 const MAX_HOLE_FOLD_DEG: f32 = 80.0;
@@ -362,6 +368,7 @@ fn hole_limits() -> PatchLimits {
         guard_front_points: false,
         guard_points: true,
         wide_guard: true,
+        edge_reach: HOLE_EDGE_REACH,
     }
 }
 

@@ -1,0 +1,57 @@
+//! Issue 7's classes on generated clouds: a uniformly *random* sampling (the hardest for an
+//! advancing front: near-coincident points, obtuse Delaunay triangles) comes out nearly closed
+//! with few slivers, and a real opening in a plate stays open while the plate is meshed.
+
+mod common;
+use common::*;
+use lot::{Params, triangulate};
+
+/// `n` points uniformly at random on the unit sphere (normalised Gaussian-free: by z and angle).
+fn random_sphere(n: usize, rng: &mut Rng) -> Vec<[f32; 3]> {
+    (0..n)
+        .map(|_| {
+            let z = 2.0 * rng.next_f32() - 1.0;
+            let th = std::f32::consts::TAU * rng.next_f32();
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            [r * th.cos(), r * th.sin(), z]
+        })
+        .collect()
+}
+
+fn share_under_10_degrees(points: &[[f32; 3]], mesh: &lot::Triangulation) -> f64 {
+    let p: Vec<[f64; 3]> = points.iter().map(|q| q.map(f64::from)).collect();
+    lot::angles::angle_stats(&p, &mesh.triangles).share_below(0)
+}
+
+#[test]
+fn a_random_sampling_is_nearly_closed_with_few_slivers() {
+    let points = random_sphere(40_000, &mut Rng(21));
+    let mesh = triangulate(&points, &Params::default()).expect("triangulates");
+    let report = assert_clean(&points, &mesh);
+    assert!(used_share(&mesh) >= 0.998, "used {}", used_share(&mesh));
+    // The Delaunay triangulation of such points has ~6% of triangles under 10°; the paper's
+    // rules applied as a filter gave ~15% and a loop per 500 points.
+    let slivers = share_under_10_degrees(&points, &mesh);
+    assert!(slivers < 0.09, "slivers {slivers}");
+    assert!(
+        report.boundary_loops * 2000 <= points.len(),
+        "too many holes: {report:?}"
+    );
+}
+
+#[test]
+fn a_round_cut_out_in_a_plate_stays_open() {
+    // A jittered grid on a 60 × 60 plate, with a hole of radius 8 spacings in its middle.
+    let mut rng = Rng(4);
+    let points: Vec<[f32; 3]> = plane(60, 60, &mut rng)
+        .into_iter()
+        .filter(|p| (p[0] - 30.0).hypot(p[1] - 30.0) > 8.0)
+        .collect();
+    let mesh = triangulate(&points, &Params::default()).expect("triangulates");
+    let report = assert_clean(&points, &mesh);
+    assert!(used_share(&mesh) >= 0.995, "used {}", used_share(&mesh));
+    // The outer rim and the cut-out, nothing else: the opening (~50 edges round) is not bridged.
+    assert_eq!(report.boundary_loops, 2, "{report:?}");
+    assert_eq!(report.components, 1, "{report:?}");
+    assert!(report.boundary_edges >= 200 + 40, "{report:?}");
+}

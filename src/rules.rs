@@ -16,6 +16,11 @@
 //! candidate on that side), so the mesh approaches the Delaunay triangulation of the surface
 //! where the surface is flat; the fold term is the paper's preference for the smoother of two
 //! good triangles (its Fig. 2a) and breaks the ties of regular grids towards the flatter one.
+//!
+//! The rules gate the optimum rather than filter the list: the builder scores candidates under
+//! the relaxed rules and, in its first pass, leaves an edge for later when the best one breaks
+//! the paper's (see `Builder::grow_all_passes`), so every first-pass triangle keeps the paper's
+//! constraints and none is a second choice forced by them.
 
 use crate::geometry::angle_at;
 use glam::Vec3;

@@ -47,6 +47,56 @@ pub(crate) fn front_loops(b: &Builder) -> Vec<Vec<u32>> {
     loops
 }
 
+/// Components of at most this many triangles are specks (see `dissolve_specks`).
+const SPECK_TRIANGLES: usize = 2;
+
+/// Removes the specks, components of one or two triangles, and regrows the front into the
+/// points they held. A speck is almost always a seed that started inside a hole the fronts
+/// around it left and could grow no further: as a component of its own it counts two loops
+/// (its own and the hole's) and keeps the hole from being filled. Freed, its points are
+/// candidates again for the front edges around them. Returns how many specks were removed.
+pub(crate) fn dissolve_specks(b: &mut Builder, rep: &mut Reporter) -> Result<usize, Error> {
+    let mut freed: Vec<u32> = Vec::new();
+    let mut dissolved = 0;
+    for lp in front_loops(b) {
+        if lp.len() > SPECK_TRIANGLES + 2 || lp.iter().any(|&v| !b.mesh.on_front(v)) {
+            continue;
+        }
+        let mut speck: Vec<u32> = lp.iter().flat_map(|&v| b.mesh.triangles_at(v)).collect();
+        speck.sort_unstable();
+        speck.dedup();
+        let isolated = speck.len() <= SPECK_TRIANGLES
+            && speck
+                .iter()
+                .all(|&t| b.mesh.tris[t as usize].iter().all(|v| lp.contains(v)));
+        if !isolated {
+            continue;
+        }
+        let mut removed = 0;
+        for &t in &speck {
+            removed += usize::from(b.mesh.remove_triangle(t));
+        }
+        if removed > 0 {
+            dissolved += 1;
+            freed.extend(lp.iter().copied().filter(|&v| !b.mesh.in_mesh(v)));
+        }
+    }
+    if freed.is_empty() {
+        return Ok(0);
+    }
+    // The front vertices near the freed points are where the regrowth starts.
+    for &p in &freed {
+        let near: Vec<u32> = b.nbrs.of(p).to_vec();
+        for x in near {
+            if b.mesh.on_front(x) {
+                b.enqueue(x);
+            }
+        }
+    }
+    b.grow_all_passes(rep, b.pos.len())?;
+    Ok(dissolved)
+}
+
 /// Closes the loops it can; returns how many were closed completely.
 pub(crate) fn close_holes(
     b: &mut Builder,

@@ -193,8 +193,11 @@ fn run_stages(
     rep.force(Stage::Holes, 0.0)?;
     // Two sweeps: the repair of one loop can leave a neighbour fillable.
     let mut holes_closed = 0;
-    for _ in 0..2 {
+    for sweep in 0..2 {
         holes_closed += holes::close_holes(&mut b, params.max_hole_edges, &mut rep)?;
+        if sweep == 0 {
+            holes::dissolve_specks(&mut b, &mut rep)?;
+        }
     }
     clock.lap(Stage::Holes);
 

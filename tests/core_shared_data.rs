@@ -75,11 +75,22 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
             report.components
         );
         assert!(
-            used_share(&mesh) >= 0.94,
+            used_share(&mesh) >= 0.98,
             "{name}: used {}",
             used_share(&mesh)
         );
     }
+}
+
+#[test]
+fn horse_is_one_component() {
+    // A seed stuck inside a hole used to stay a one- or two-triangle speck of its own.
+    let Some(path) = shared_cloud("horse_48485") else {
+        return;
+    };
+    let (_, mesh, report) = run(&path);
+    assert_eq!(report.components, 1, "{report:?}");
+    assert!(used_share(&mesh) >= 0.999, "used {}", used_share(&mesh));
 }
 
 #[test]

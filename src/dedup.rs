@@ -18,15 +18,21 @@ pub(crate) fn exact(positions: &[Vec3]) -> Vec<u32> {
             (p.z + 0.0).to_bits(),
         ]
     };
-    let mut idx: Vec<u32> = (0..positions.len() as u32).collect();
-    idx.par_sort_unstable_by_key(|&i| (bits(positions[i as usize]), i));
+    // The keys are sorted by value, with their index: the comparisons read neighbouring
+    // memory, not the positions at random.
+    let mut keyed: Vec<([u32; 3], u32)> = positions
+        .par_iter()
+        .enumerate()
+        .map(|(i, &p)| (bits(p), i as u32))
+        .collect();
+    keyed.par_sort_unstable();
     let mut first = vec![0u32; positions.len()];
     let mut group = 0usize;
-    for w in 0..idx.len() {
-        if w == 0 || bits(positions[idx[w] as usize]) != bits(positions[idx[w - 1] as usize]) {
+    for w in 0..keyed.len() {
+        if w == 0 || keyed[w].0 != keyed[w - 1].0 {
             group = w;
         }
-        first[idx[w] as usize] = idx[group];
+        first[keyed[w].1 as usize] = keyed[group].1;
     }
     first
 }

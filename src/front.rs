@@ -8,9 +8,9 @@
 //! every queue entry is paid for by a triangle and the loop is O(k·n).
 
 use crate::Error;
-use crate::geometry::{min_max_angle, triangles_intersect_f64};
+use crate::geometry::{clearly_apart, min_max_angle, triangles_intersect_f64};
 use crate::knn::Neighbours;
-use crate::mesh::{Mesh, NONE, PatchEffect};
+use crate::mesh::{Mesh, NONE, PatchEffect, ball_meets_box};
 use crate::progress::{Stage, Ticker};
 use crate::rules::Rules;
 use crate::unionfind::UnionFind;
@@ -294,6 +294,7 @@ impl<'a> Builder<'a> {
     /// such a triangle need not intersect anything (it can lie under the fan, as a chord of a
     /// curved surface), so the intersection test alone does not catch it.
     fn corners_fit_sectors(&self, t: &[u32; 3]) -> bool {
+        // In pseudo-angle units: 1e-4 to 2e-4 radians.
         const SLACK: f32 = 1e-4;
         for i in 0..3 {
             let p = t[i];
@@ -310,16 +311,16 @@ impl<'a> Builder<'a> {
             let at = self.pos[p as usize];
             let dir = |x: u32| self.pos[x as usize] - at;
             let start = dir(next);
-            let end = crate::geometry::ccw_angle(start, dir(prev), axis);
+            let end = crate::geometry::ccw_pseudo_angle(start, dir(prev), axis);
             let a = if q == next {
                 0.0
             } else {
-                crate::geometry::ccw_angle(start, dir(q), axis)
+                crate::geometry::ccw_pseudo_angle(start, dir(q), axis)
             };
             let b = if r == prev {
                 end
             } else {
-                crate::geometry::ccw_angle(start, dir(r), axis)
+                crate::geometry::ccw_pseudo_angle(start, dir(r), axis)
             };
             if (q != next && a <= SLACK) || a >= b || b > end + SLACK {
                 return false;
@@ -383,7 +384,11 @@ impl<'a> Builder<'a> {
                     continue;
                 }
                 for tri in self.mesh.triangles_at(w) {
-                    if self.tstamp[tri as usize] != stamp {
+                    // The wide guard's ring grows from every gathered triangle, far or not;
+                    // otherwise a triangle whose ball misses the box is dismissed here.
+                    if self.tstamp[tri as usize] != stamp
+                        && (wide || ball_meets_box(self.mesh.balls[tri as usize], lo, hi))
+                    {
                         self.tstamp[tri as usize] = stamp;
                         self.near.push(tri);
                     }
@@ -411,9 +416,13 @@ impl<'a> Builder<'a> {
             if qlo.cmpgt(hi).any() || qhi.cmplt(lo).any() {
                 continue;
             }
+            let q32 = other.map(|v| self.pos[v as usize]);
             let q = other.map(|v| self.exact[v as usize]);
             for t in patch {
                 let shared = crate::geometry::shared_corners(t, &other);
+                if clearly_apart(t.map(|v| self.pos[v as usize]), q32, &shared) {
+                    continue;
+                }
                 let p = t.map(|v| self.exact[v as usize]);
                 if triangles_intersect_f64(p, q, &shared) {
                     self.last_blocker = tri;

@@ -65,6 +65,30 @@ pub(crate) fn ccw_angle(from: Vec3, to: Vec3, axis: Vec3) -> f32 {
     }
 }
 
+/// A pseudo-angle in [0, 4) that orders directions around `axis` exactly as [`ccw_angle`]
+/// does (0 at `from`, 1 at a right angle, 2 opposite, 3 at three right angles), from ratios of
+/// the dot and cross products instead of an arctangent. Near 0 it grows like the angle in
+/// radians, elsewhere at between half and the full rate. For comparisons only.
+pub(crate) fn ccw_pseudo_angle(from: Vec3, to: Vec3, axis: Vec3) -> f32 {
+    let a = from - axis * axis.dot(from);
+    let b = to - axis * axis.dot(to);
+    let (x, y) = (a.dot(b), a.cross(b).dot(axis));
+    if x == 0.0 && y == 0.0 {
+        return 0.0;
+    }
+    if y >= 0.0 {
+        if x >= 0.0 {
+            y / (x + y)
+        } else {
+            1.0 - x / (y - x)
+        }
+    } else if x < 0.0 {
+        2.0 + y / (x + y)
+    } else {
+        3.0 + x / (x - y)
+    }
+}
+
 fn d(v: Vec3) -> DVec3 {
     v.as_dvec3()
 }
@@ -96,6 +120,43 @@ impl std::ops::Deref for SharedCorners {
     fn deref(&self) -> &[(usize, usize)] {
         &self.pairs[..self.len]
     }
+}
+
+/// Whether triangles `a` and `b`, meeting at most in one shared corner, are clearly apart: the
+/// corners of one that the other lacks lie on one side of the other's plane, by a margin far
+/// above the rounding of the f32 copies. Then they meet at most in that corner, and the f64
+/// test ([`triangles_intersect_f64`]) would say so too: this is its cheap first step for the
+/// many neighbours of a new triangle that sit beside it on a curved surface. It never decides
+/// pairs that share an edge (the f64 test refuses folds of under half a degree there).
+pub(crate) fn clearly_apart(a: [Vec3; 3], b: [Vec3; 3], shared: &[(usize, usize)]) -> bool {
+    if shared.len() > 1 {
+        return false;
+    }
+    let lo = a[0].min(a[1]).min(a[2]).min(b[0]).min(b[1]).min(b[2]);
+    let hi = a[0].max(a[1]).max(a[2]).max(b[0]).max(b[1]).max(b[2]);
+    let size = (hi - lo).max_element();
+    let magnitude = lo.abs().max(hi.abs()).max_element();
+    // Relative to the triangles' size, and well above the f32 rounding of their coordinates.
+    let margin = 1e-5 * size + 64.0 * f32::EPSILON * magnitude;
+    let one_side = |p: [Vec3; 3], t: [Vec3; 3], skip: Option<usize>| {
+        let n = (p[1] - p[0]).cross(p[2] - p[0]);
+        let tol = n.length() * margin;
+        let (mut above, mut below) = (true, true);
+        for (i, &x) in t.iter().enumerate() {
+            if Some(i) == skip {
+                continue;
+            }
+            let d = n.dot(x - p[0]);
+            above &= d > tol;
+            below &= d < -tol;
+        }
+        tol > 0.0 && (above || below)
+    };
+    let (in_a, in_b) = match shared.first() {
+        Some(&(i, j)) => (Some(i), Some(j)),
+        None => (None, None),
+    };
+    one_side(a, b, in_b) || one_side(b, a, in_a)
 }
 
 /// Relative tolerance of the f64 predicates, against the squared scale of the triangles.
@@ -345,6 +406,34 @@ fn edge_sharing_triangles_fold(a: [DVec3; 3], b: [DVec3; 3], shared: &[(usize, u
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_pseudo_angle_orders_directions_as_the_angle_does() {
+        let axis = Vec3::new(0.3, -0.2, 0.93).normalize();
+        let from = Vec3::new(1.0, 0.4, -0.1);
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let mut pairs: Vec<(f32, f32)> = (0..2000)
+            .map(|_| {
+                let to = Vec3::new(next(), next(), next());
+                (ccw_angle(from, to, axis), ccw_pseudo_angle(from, to, axis))
+            })
+            .collect();
+        pairs.sort_by(|p, q| p.0.total_cmp(&q.0));
+        for w in pairs.windows(2) {
+            assert!(w[0].1 <= w[1].1, "{w:?}");
+        }
+        assert!(pairs.iter().all(|&(_, p)| (0.0..4.0).contains(&p)));
+        let quarter = ccw_pseudo_angle(Vec3::X, Vec3::Y, Vec3::Z);
+        let half = ccw_pseudo_angle(Vec3::X, -Vec3::X, Vec3::Z);
+        let three = ccw_pseudo_angle(Vec3::X, -Vec3::Y, Vec3::Z);
+        assert_eq!((quarter, half, three), (1.0, 2.0, 3.0));
+    }
 
     #[test]
     fn the_arccos_approximation_is_within_a_microradian() {

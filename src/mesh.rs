@@ -21,6 +21,9 @@ pub(crate) const NONE: u32 = u32::MAX;
 pub(crate) struct Mesh {
     pub tris: Vec<[u32; 3]>,
     pub normals: Vec<Vec3>,
+    /// Per triangle: a ball that holds it (centre, radius), so the intersection guard can
+    /// dismiss a distant triangle from one read instead of four (its corners and positions).
+    pub balls: Vec<glam::Vec4>,
     /// Per corner (3·t + i): the next corner at the same vertex, or NONE.
     corner_next: Vec<u32>,
     /// Per vertex: its first corner, or NONE when the vertex is free.
@@ -53,6 +56,7 @@ impl Mesh {
         Mesh {
             tris: Vec::new(),
             normals: Vec::new(),
+            balls: Vec::new(),
             corner_next: Vec::new(),
             first_corner: vec![NONE; n],
             next: vec![NONE; n],
@@ -246,6 +250,7 @@ impl Mesh {
         let p = t.map(|v| positions[v as usize]);
         let normal = crate::geometry::triangle_normal(p[0], p[1], p[2]);
         self.normals.push(normal);
+        self.balls.push(bounding_ball(p));
         self.tris.push(t);
         let longest = p[0]
             .distance(p[1])
@@ -334,6 +339,25 @@ impl Mesh {
     pub(crate) fn live_triangles(&self) -> Vec<[u32; 3]> {
         self.tris.iter().copied().filter(|t| t[0] != NONE).collect()
     }
+}
+
+/// A ball around the centroid that holds the triangle, padded by a few units in the last place
+/// of the coordinates so that rounding never leaves a corner outside.
+fn bounding_ball(p: [Vec3; 3]) -> glam::Vec4 {
+    let centre = (p[0] + p[1] + p[2]) / 3.0;
+    let r2 = p
+        .iter()
+        .map(|&q| q.distance_squared(centre))
+        .fold(0.0f32, f32::max);
+    let ulps = 8.0 * f32::EPSILON * centre.abs().max_element().max(r2.sqrt());
+    centre.extend(r2.sqrt() * (1.0 + 1e-5) + ulps)
+}
+
+/// Whether a ball (centre, radius) reaches the box [lo, hi].
+pub(crate) fn ball_meets_box(ball: glam::Vec4, lo: Vec3, hi: Vec3) -> bool {
+    let c = ball.truncate();
+    let gap = (lo - c).max(c - hi).max(Vec3::ZERO);
+    gap.length_squared() <= ball.w * ball.w
 }
 
 pub(crate) fn has_half_edge(t: &[u32; 3], x: u32, y: u32) -> bool {

@@ -109,6 +109,9 @@ pub(crate) struct Builder<'a> {
     stamp: u32,
     queue: VecDeque<u32>,
     queued: Vec<bool>,
+    /// Whether the queue is taken from its newest end (see `follow_the_front` and
+    /// `grow_all_passes`).
+    newest_first: bool,
     scratch: Vec<(f32, u32, bool)>,
     near: Vec<u32>,
     corners: Vec<u32>,
@@ -164,6 +167,7 @@ impl<'a> Builder<'a> {
             stamp: 0,
             queue: VecDeque::new(),
             queued: vec![false; n],
+            newest_first: false,
             scratch: Vec::new(),
             near: Vec::new(),
             corners: Vec::new(),
@@ -475,6 +479,16 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// Whether the relaxed and crease passes expand the newest front edges first too (the
+    /// first pass always does, see `grow_all_passes`); by default they take the oldest first.
+    /// Over the seams between tiles, which run through the whole cloud, oldest first jumps from
+    /// one seam to another at every step, each time into memory the cache no longer holds;
+    /// newest first follows one piece of front along its seam instead, and the seam growth
+    /// takes about 40% less time.
+    pub(crate) fn follow_the_front(&mut self, newest_first: bool) {
+        self.newest_first = newest_first;
+    }
+
     pub(crate) fn enqueue(&mut self, u: u32) {
         if !self.queued[u as usize] {
             self.queued[u as usize] = true;
@@ -501,7 +515,15 @@ impl<'a> Builder<'a> {
         total: usize,
     ) -> Result<(), Error> {
         let mut pops = 0usize;
-        while let Some(u) = self.queue.pop_front() {
+        loop {
+            let next = if self.newest_first {
+                self.queue.pop_back()
+            } else {
+                self.queue.pop_front()
+            };
+            let Some(u) = next else {
+                break;
+            };
             self.queued[u as usize] = false;
             if self.mesh.on_front(u) && !self.expand(u) {
                 self.dead.push(u);
@@ -829,7 +851,16 @@ impl<'a> Builder<'a> {
         self.dead.clear();
         self.rules = strict.relaxed();
         self.gate = Some(strict);
+        // The first pass takes the newest edge first: the front follows itself around the
+        // patch it grows, which keeps the patch compact and meets fewer other fronts at odd
+        // angles (Beethoven: 4558 -> 4641 triangles, 44 -> 41 loops). The later passes take the
+        // oldest first: newest first there closes most of the small holes of a uniform
+        // sampling, but on a coarse or noisy scan it runs relaxed moves into corners that
+        // leave large regions open (Beethoven -400 triangles, raw scans +60% boundary edges).
+        let later_passes_newest_first = self.newest_first;
+        self.newest_first = true;
         self.grow(reporter, 0, total)?;
+        self.newest_first = later_passes_newest_first;
         self.gate = None;
         for pass in [Pass::Relaxed, Pass::Crease] {
             self.rules = match pass {

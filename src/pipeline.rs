@@ -164,7 +164,9 @@ fn run_stages(
         b.insert_grown(&grown.triangles);
         drop(grown);
         rep.tick(Stage::Growth, 0.9)?;
+        b.follow_the_front(true);
         b.grow_all_passes(&mut rep, alive_count)?;
+        b.follow_the_front(false);
     }
     for (visited, p1) in workers
         .run(|| seed::seed_order(&pos))

@@ -10,7 +10,7 @@
 use crate::Error;
 use crate::geometry::{clearly_apart, min_max_angle, triangles_intersect_f64};
 use crate::knn::Neighbours;
-use crate::mesh::{Mesh, NONE, PatchEffect, ball_meets_box};
+use crate::mesh::{Mesh, NONE, PatchEffect, PatchScratch, ball_meets_box};
 use crate::progress::{Stage, Ticker};
 use crate::rules::Rules;
 use crate::unionfind::UnionFind;
@@ -113,6 +113,7 @@ pub(crate) struct Builder<'a> {
     /// `grow_all_passes`).
     newest_first: bool,
     scratch: Vec<(f32, u32, bool)>,
+    patch_scratch: PatchScratch,
     near: Vec<u32>,
     corners: Vec<u32>,
     /// The connected components of the mesh so far (patches only ever join them).
@@ -126,6 +127,19 @@ pub(crate) struct Builder<'a> {
     around_edge: (u32, u32),
     around_stamp: u32,
     around: Vec<(u32, Vec3)>,
+}
+
+/// What a growth move adds: the triangle on the front edge, and for a glue the ear beside it.
+/// Kept inline, so that a move allocates nothing.
+struct Move {
+    tris: [[u32; 3]; 2],
+    len: usize,
+}
+
+impl Move {
+    fn triangles(&self) -> &[[u32; 3]] {
+        &self.tris[..self.len]
+    }
 }
 
 impl<'a> Builder<'a> {
@@ -169,6 +183,7 @@ impl<'a> Builder<'a> {
             queued: vec![false; n],
             newest_first: false,
             scratch: Vec::new(),
+            patch_scratch: PatchScratch::default(),
             near: Vec::new(),
             corners: Vec::new(),
             components: UnionFind::new(n),
@@ -193,15 +208,18 @@ impl<'a> Builder<'a> {
     /// intersection with the triangles near it.
     pub(crate) fn patch_is_valid(&mut self, patch: &[[u32; 3]], limits: PatchLimits) -> bool {
         self.covered_refusal = NONE;
-        let Some(effect) = self.mesh.check_patch(patch) else {
+        let mut scratch = std::mem::take(&mut self.patch_scratch);
+        let fits = self.mesh.check_patch_with(patch, &mut scratch);
+        let shaped = fits
+            && (!limits.edge_reach.is_finite()
+                || self.edges_within_reach(patch, limits.edge_reach))
+            && self.patch_geometry_ok(patch, &scratch.effect, limits);
+        self.patch_scratch = scratch;
+        if !fits {
             self.stats.refused_topology += 1;
             return false;
-        };
-        if limits.edge_reach.is_finite() && !self.edges_within_reach(patch, limits.edge_reach) {
-            self.stats.refused_fold += 1;
-            return false;
         }
-        if !self.patch_geometry_ok(patch, &effect, limits) {
+        if !shaped {
             self.stats.refused_fold += 1;
             return false;
         }
@@ -241,13 +259,22 @@ impl<'a> Builder<'a> {
         effect: &PatchEffect,
         limits: PatchLimits,
     ) -> bool {
-        let normals: Vec<Vec3> = patch
-            .iter()
-            .map(|t| {
-                let p = t.map(|v| self.pos[v as usize]);
-                crate::geometry::triangle_normal(p[0], p[1], p[2])
-            })
-            .collect();
+        // Growth patches have one or two triangles: their normals stay on the stack.
+        let normal = |t: &[u32; 3]| {
+            let p = t.map(|v| self.pos[v as usize]);
+            crate::geometry::triangle_normal(p[0], p[1], p[2])
+        };
+        let mut few = [Vec3::ZERO; 2];
+        let many: Vec<Vec3>;
+        let normals: &[Vec3] = if patch.len() <= few.len() {
+            for (n, t) in few.iter_mut().zip(patch) {
+                *n = normal(t);
+            }
+            &few[..patch.len()]
+        } else {
+            many = patch.iter().map(normal).collect();
+            &many
+        };
         if normals.contains(&Vec3::ZERO) {
             return false;
         }
@@ -618,7 +645,7 @@ impl<'a> Builder<'a> {
                 break;
             }
             if let Some(patch) = self.patch_for(u, v, c, limits) {
-                self.add_patch(&patch);
+                self.add_patch(patch.triangles());
                 added = true;
                 break;
             }
@@ -636,7 +663,7 @@ impl<'a> Builder<'a> {
                 continue;
             }
             if let Some(patch) = self.patch_for(u, v, x, limits) {
-                self.add_patch(&patch);
+                self.add_patch(patch.triangles());
                 added = true;
                 break;
             }
@@ -733,15 +760,17 @@ impl<'a> Builder<'a> {
         let m = &self.mesh;
         let v = m.next[u as usize];
         let (a, w) = (m.prev[u as usize], m.next[v as usize]);
-        let mut ears: Vec<(f32, [u32; 3])> = Vec::with_capacity(2);
+        // At most two ears, sharpest first; none is left out as infinitely wide.
+        let mut ears = [(f32::INFINITY, [u, v, w]), (f32::INFINITY, [a, u, v])];
         if w != u && w != NONE {
-            ears.push((self.free_angle(v), [u, v, w]));
+            ears[0].0 = self.free_angle(v);
         }
         if a != v && a != NONE && a != w {
-            ears.push((self.free_angle(u), [a, u, v]));
+            ears[1].0 = self.free_angle(u);
         }
-        ears.retain(|e| e.0 < self.ear_angle);
-        ears.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+        if ears[1].0 < ears[0].0 {
+            ears.swap(0, 1);
+        }
         // An ear is forced by the front's shape, not chosen among candidates: it may bend up to
         // a right angle against its two neighbours (a thin tube has few points around).
         let limits = PatchLimits {
@@ -751,7 +780,10 @@ impl<'a> Builder<'a> {
                 .min(MAX_EAR_FOLD_DEG.to_radians().cos()),
             ..self.growth_limits()
         };
-        for (_, ear) in ears {
+        for (angle, ear) in ears {
+            if angle >= self.ear_angle || angle.is_nan() {
+                continue;
+            }
             if self.patch_is_valid(&[ear], limits) {
                 self.add_patch(&[ear]);
                 return true;
@@ -771,12 +803,15 @@ impl<'a> Builder<'a> {
     }
 
     /// The patch that attaches candidate c to the front edge u→v, if one is valid.
-    fn patch_for(&mut self, u: u32, v: u32, c: u32, limits: PatchLimits) -> Option<Vec<[u32; 3]>> {
+    fn patch_for(&mut self, u: u32, v: u32, c: u32, limits: PatchLimits) -> Option<Move> {
         let first = [u, v, c];
         let m = &self.mesh;
         let adjacent = !m.in_mesh(c) || m.next[v as usize] == c || m.prev[u as usize] == c;
         if adjacent {
-            return self.patch_is_valid(&[first], limits).then(|| vec![first]);
+            return self.patch_is_valid(&[first], limits).then_some(Move {
+                tris: [first, first],
+                len: 1,
+            });
         }
         // Gluing: c is on the front elsewhere. Alone, the triangle would pinch c; with the ear
         // on one side of c it does not. Try both sides, the better-shaped ear first.
@@ -793,9 +828,9 @@ impl<'a> Builder<'a> {
             return None;
         }
         for ear in options {
-            let patch = [first, ear];
-            if self.patch_is_valid(&patch, limits) {
-                return Some(patch.to_vec());
+            let tris = [first, ear];
+            if self.patch_is_valid(&tris, limits) {
+                return Some(Move { tris, len: 2 });
             }
         }
         None

@@ -41,6 +41,15 @@ pub(crate) struct Mesh {
     longest_edge: Vec<f32>,
 }
 
+/// The buffers [`Mesh::check_patch_with`] works in: the effect it reports, and the front links
+/// and new edges of the patch it looks at.
+#[derive(Debug, Default)]
+pub(crate) struct PatchScratch {
+    pub effect: PatchEffect,
+    links: Vec<(u32, u32, u32)>,
+    fresh: Vec<(u32, u32)>,
+}
+
 /// What a valid patch does to the front.
 #[derive(Debug, Default)]
 pub(crate) struct PatchEffect {
@@ -119,36 +128,51 @@ impl Mesh {
     /// Checks the topology of a patch of triangles against the current mesh; `None` when adding
     /// it would make an edge or a vertex non-manifold or break the orientation.
     pub(crate) fn check_patch(&self, patch: &[[u32; 3]]) -> Option<PatchEffect> {
-        let mut effect = PatchEffect::default();
-        // Local copies of the front links of the patch's vertices (at most 6 of them).
-        let mut local: Vec<(u32, u32, u32)> = Vec::with_capacity(6);
+        let mut scratch = PatchScratch::default();
+        self.check_patch_with(patch, &mut scratch)
+            .then_some(scratch.effect)
+    }
+
+    /// [`Mesh::check_patch`] on the caller's buffers, which it clears first: the growth checks
+    /// a patch or more per triangle, and allocates nothing for it. On success the effect is in
+    /// `scratch.effect`.
+    pub(crate) fn check_patch_with(&self, patch: &[[u32; 3]], scratch: &mut PatchScratch) -> bool {
+        let PatchScratch {
+            effect,
+            links: local,
+            fresh,
+        } = scratch;
+        effect.consumed.clear();
+        effect.internal.clear();
+        local.clear();
+        fresh.clear();
+        // Local copies of the front links of the patch's vertices.
         for t in patch {
             for &x in t {
                 if self.is_interior(x) {
-                    return None;
+                    return false;
                 }
                 if !local.iter().any(|e| e.0 == x) {
                     local.push((x, self.next[x as usize], self.prev[x as usize]));
                 }
             }
             if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
-                return None;
+                return false;
             }
         }
         let slot = |local: &mut Vec<(u32, u32, u32)>, x: u32| -> usize {
             local.iter().position(|e| e.0 == x).unwrap_or(0)
         };
-        let mut fresh: Vec<(u32, u32)> = Vec::new();
         for (pi, t) in patch.iter().enumerate() {
             for i in 0..3 {
                 let (x, y) = (t[i], t[(i + 1) % 3]);
                 if let Some(pj) = patch.iter().position(|s| has_half_edge(s, y, x)) {
                     if pj == pi {
-                        return None;
+                        return false;
                     }
                     if pi < pj {
                         if self.edge_exists(x, y) {
-                            return None;
+                            return false;
                         }
                         effect.internal.push((pi, pj));
                     }
@@ -159,37 +183,35 @@ impl Mesh {
                     .enumerate()
                     .any(|(pj, s)| pj != pi && has_half_edge(s, x, y))
                 {
-                    return None; // the same half-edge twice: inconsistent orientation
+                    return false; // the same half-edge twice: inconsistent orientation
                 }
                 if self.next[x as usize] == y {
                     effect.consumed.push((x, y, pi, self.front_tri[x as usize]));
-                    let (sx, sy) = (slot(&mut local, x), slot(&mut local, y));
+                    let (sx, sy) = (slot(local, x), slot(local, y));
                     local[sx].1 = NONE;
                     local[sy].2 = NONE;
                 } else {
                     if self.edge_exists(x, y) {
-                        return None;
+                        return false;
                     }
                     fresh.push((y, x));
                 }
             }
         }
-        for &(y, x) in &fresh {
-            let (sy, sx) = (slot(&mut local, y), slot(&mut local, x));
+        for &(y, x) in fresh.iter() {
+            let (sy, sx) = (slot(local, y), slot(local, x));
             if local[sy].1 != NONE || local[sx].2 != NONE {
-                return None; // a second front edge at a vertex: a bowtie
+                return false; // a second front edge at a vertex: a bowtie
             }
             local[sy].1 = x;
             local[sx].2 = y;
         }
-        Some(effect)
+        true
     }
 
-    /// Adds a patch that [`Mesh::check_patch`] accepted; returns the vertices whose outgoing front
-    /// edge is new.
-    pub(crate) fn apply_patch(&mut self, patch: &[[u32; 3]], positions: &[Vec3]) -> Vec<u32> {
+    /// Adds a patch that [`Mesh::check_patch`] accepted.
+    pub(crate) fn apply_patch(&mut self, patch: &[[u32; 3]], positions: &[Vec3]) {
         let base = self.tris.len() as u32;
-        let mut fresh = Vec::with_capacity(4);
         // Close consumed front edges first, then open the new ones.
         for t in patch {
             for i in 0..3 {
@@ -210,7 +232,6 @@ impl Mesh {
                     self.next[y as usize] = x;
                     self.prev[x as usize] = y;
                     self.front_tri[y as usize] = base + pi as u32;
-                    fresh.push(y);
                 }
             }
             // Link after the loop above so `edge_exists` sees only older triangles.
@@ -218,7 +239,6 @@ impl Mesh {
         for t in patch {
             self.push_triangle(*t, positions);
         }
-        fresh
     }
 
     /// Adds triangles grown elsewhere on vertices this mesh does not have yet (a tile's), and

@@ -14,6 +14,7 @@ use crate::front::{Builder, PatchLimits};
 use crate::geometry::min_max_angle;
 use crate::mesh::NONE;
 use crate::progress::{Reporter, Stage};
+use crate::rules::{CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG};
 
 const MAX_HOLE_ANGLE_DEG: f32 = 150.0;
 /// How far a hole triangle's new edge may reach, in k-nearest radii (the growth's bound is 1):
@@ -434,12 +435,23 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
     while lp.len() >= 3 {
         if lp.len() == 3 {
             // A 3-edge loop has only this triangle to close it: it may lie over a point the
-            // front left out (reported unused) rather than leave a hole.
+            // front left out (reported unused) rather than leave a hole, and it may fold
+            // against its neighbours as far as the crease pass lets the growth fold, if it is
+            // as well shaped as the crease pass asks (a hole at a sharp edge of a coarse scan).
+            let t = [lp[0], lp[1], lp[2]];
+            let p = t.map(|v| b.pos[v as usize]);
+            let crease_shaped =
+                min_max_angle(p[0], p[1], p[2]).0 >= CREASE_MIN_ANGLE_DEG.to_radians();
+            let cos_fold = if crease_shaped {
+                limits.cos_fold.min(CREASE_FOLD_DEG.to_radians().cos())
+            } else {
+                limits.cos_fold
+            };
             let limits = PatchLimits {
                 guard_points: false,
+                cos_fold,
                 ..limits
             };
-            let t = [lp[0], lp[1], lp[2]];
             return b.patch_is_valid(&[t], limits) && {
                 b.add_patch(&[t]);
                 true
@@ -470,4 +482,44 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
         }
     }
     false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::knn::Neighbours;
+    use crate::rules::Rules;
+    use glam::{DVec3, Vec3};
+    use std::ops::ControlFlow;
+
+    /// Three faces of a regular tetrahedron leave the fourth as a 3-edge loop whose only
+    /// triangle folds 109.5° against each neighbour: beyond the hole fillers' 80°, within the
+    /// crease pass's 110°, and equilateral. It closes, and the surface with it.
+    #[test]
+    fn a_three_edge_loop_closes_across_a_crease() {
+        let pos = [
+            Vec3::new(1.0, 1.0, 1.0),
+            Vec3::new(1.0, -1.0, -1.0),
+            Vec3::new(-1.0, 1.0, -1.0),
+            Vec3::new(-1.0, -1.0, 1.0),
+        ];
+        let exact: Vec<DVec3> = pos.iter().map(|p| p.as_dvec3()).collect();
+        let ids: Vec<u32> = (0..4u32)
+            .flat_map(|i| (0..4u32).filter(move |&j| j != i))
+            .collect();
+        let nbrs = Neighbours { k: 3, ids };
+        let alive = [true; 4];
+        let rules = Rules::from_params(&crate::Params::default());
+        let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
+        // Outward faces (0, 3, 1), (0, 2, 3), (1, 3, 2); (0, 1, 2) is the hole.
+        b.insert_grown(&[[0, 3, 1], [0, 2, 3], [1, 3, 2]]);
+        assert_eq!(front_loops(&b), vec![vec![0, 1, 2]]);
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        assert_eq!(close_holes(&mut b, 24, &mut rep).unwrap(), 1);
+        assert!(front_loops(&b).is_empty());
+        let mut tris = b.mesh.live_triangles();
+        tris.sort_unstable();
+        assert_eq!(tris, vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]);
+    }
 }

@@ -109,9 +109,9 @@ pub(crate) struct Builder<'a> {
     stamp: u32,
     queue: VecDeque<u32>,
     queued: Vec<bool>,
-    /// Whether the queue is taken from its newest end (see `follow_the_front` and
-    /// `grow_all_passes`).
-    newest_first: bool,
+    /// Whether the relaxed and crease passes take the newest queued edge first (see
+    /// `follow_the_front`).
+    later_passes_newest_first: bool,
     scratch: Vec<(f32, u32, bool)>,
     patch_scratch: PatchScratch,
     near: Vec<u32>,
@@ -181,7 +181,7 @@ impl<'a> Builder<'a> {
             stamp: 0,
             queue: VecDeque::new(),
             queued: vec![false; n],
-            newest_first: false,
+            later_passes_newest_first: false,
             scratch: Vec::new(),
             patch_scratch: PatchScratch::default(),
             near: Vec::new(),
@@ -513,7 +513,7 @@ impl<'a> Builder<'a> {
     /// newest first follows one piece of front along its seam instead, and the seam growth
     /// takes about 40% less time.
     pub(crate) fn follow_the_front(&mut self, newest_first: bool) {
-        self.newest_first = newest_first;
+        self.later_passes_newest_first = newest_first;
     }
 
     pub(crate) fn enqueue(&mut self, u: u32) {
@@ -534,16 +534,17 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// Expands front edges until none can be expanded.
-    pub(crate) fn grow(
+    /// Expands front edges until none can be expanded, taking the queue from its newest or
+    /// its oldest end.
+    fn grow(
         &mut self,
         reporter: &mut dyn Ticker,
-        meshed_before: usize,
         total: usize,
+        newest_first: bool,
     ) -> Result<(), Error> {
         let mut pops = 0usize;
         loop {
-            let next = if self.newest_first {
+            let next = if newest_first {
                 self.queue.pop_back()
             } else {
                 self.queue.pop_front()
@@ -557,7 +558,7 @@ impl<'a> Builder<'a> {
             }
             pops += 1;
             if pops % 256 == 0 {
-                let frac = (meshed_before + self.mesh.tris.len() / 2) as f32 / total.max(1) as f32;
+                let frac = (self.mesh.tris.len() / 2) as f32 / total.max(1) as f32;
                 reporter.tick(Stage::Growth, frac.min(0.99))?;
             }
         }
@@ -892,10 +893,7 @@ impl<'a> Builder<'a> {
         // oldest first: newest first there closes most of the small holes of a uniform
         // sampling, but on a coarse or noisy scan it runs relaxed moves into corners that
         // leave large regions open (Beethoven -400 triangles, raw scans +60% boundary edges).
-        let later_passes_newest_first = self.newest_first;
-        self.newest_first = true;
-        self.grow(reporter, 0, total)?;
-        self.newest_first = later_passes_newest_first;
+        self.grow(reporter, total, true)?;
         self.gate = None;
         for pass in [Pass::Relaxed, Pass::Crease] {
             self.rules = match pass {
@@ -910,7 +908,7 @@ impl<'a> Builder<'a> {
                     self.enqueue(u);
                 }
             }
-            self.grow(reporter, 0, total)?;
+            self.grow(reporter, total, self.later_passes_newest_first)?;
         }
         self.dead.clear();
         self.rules = strict;

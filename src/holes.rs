@@ -86,9 +86,9 @@ pub(crate) fn dissolve_specks(b: &mut Builder, rep: &mut Reporter) -> Result<usi
         return Ok(0);
     }
     // The front vertices near the freed points are where the regrowth starts.
+    let nbrs = b.nbrs;
     for &p in &freed {
-        let near: Vec<u32> = b.nbrs.of(p).to_vec();
-        for x in near {
+        for &x in nbrs.of(p) {
             if b.mesh.on_front(x) {
                 b.enqueue(x);
             }

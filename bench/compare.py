@@ -83,7 +83,26 @@ def machine():
     return "%s, %d cores, %.1f GB RAM, %s" % (cpu, os.cpu_count(), mem / 2**20, platform.platform())
 
 
+def versions(lot, peers_python):
+    """Each peer's version string (also used by scripts/quality.py); what cannot be asked stays out."""
+    vers = {}
+    try:
+        vers["lot"] = subprocess.run([lot, "--version"], stdout=subprocess.PIPE, text=True).stdout.split("\n")[0]
+        vers["cgal"] = "CGAL " + subprocess.run(["dpkg-query", "-W", "-f", "${Version}", "libcgal-dev"],
+                                                stdout=subprocess.PIPE, text=True).stdout
+        vv = subprocess.run([peers_python, "-c", "import open3d, pymeshlab, importlib.metadata as m; "
+                             "print(open3d.__version__, m.version('pymeshlab'))"],
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True).stdout.split()
+        vers["o3d"], vers["pml"] = ("Open3D " + vv[0], "pymeshlab " + vv[1]) if len(vv) == 2 else ("?", "?")
+    except Exception:
+        pass
+    return vers
+
+
 def run_peer(a, peer, cloud, n, mesh):
+    """One peer on one cloud, in its own process; a (also used by scripts/quality.py) needs lot,
+    cgal, peers_python, root, timeout, peer_max and pml_max. A peer that fails, times out or is
+    skipped is not an exception: the returned dict says "error" or "skipped"."""
     r = {"peer": peer}
     if peer != "lot" and n > a.peer_max:
         r["skipped"] = "above --peer-max %d" % a.peer_max
@@ -249,19 +268,9 @@ def main():
                                     text=True, env=dict(os.environ, GIT_OPTIONAL_LOCKS="0")).stdout.strip()
     commit = (git("rev-parse", "--short", "HEAD") or "none") + (
         " (+ uncommitted changes)" if git("status", "--porcelain", "--untracked-files=no") else "")
-    vers = {}
-    try:
-        vers["lot"] = subprocess.run([a.lot, "--version"], stdout=subprocess.PIPE, text=True).stdout.split("\n")[0]
-        vers["cgal"] = "CGAL " + subprocess.run(["dpkg-query", "-W", "-f", "${Version}", "libcgal-dev"],
-                                                stdout=subprocess.PIPE, text=True).stdout
-        vv = subprocess.run([a.peers_python, "-c", "import open3d, pymeshlab, importlib.metadata as m; "
-                             "print(open3d.__version__, m.version('pymeshlab'))"],
-                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True).stdout.split()
-        vers["o3d"], vers["pml"] = ("Open3D " + vv[0], "pymeshlab " + vv[1]) if len(vv) == 2 else ("?", "?")
-    except Exception:
-        pass
     meta = dict(date=datetime.datetime.now().astimezone().isoformat(timespec="seconds"), machine=machine(),
-                commit=commit, versions=vers, timeout_s=a.timeout, loadavg_start=loadavg())
+                commit=commit, versions=versions(a.lot, a.peers_python), timeout_s=a.timeout,
+                loadavg_start=loadavg())
     rows, t0 = [], time.perf_counter()
 
     meta["inputs"] = sized

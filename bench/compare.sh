@@ -32,11 +32,8 @@ mq_venv=${MESHQ_VENV:-$venv}
 work=${COMPARE_WORK:-$target/compare}
 mkdir -p "$work"
 
-if ! "$venv/bin/python" -c 'import open3d, pymeshlab' 2>/dev/null; then
-  echo "compare: creating the peers' venv in $venv (open3d, pymeshlab)" >&2
-  python3 -m venv "$venv"
-  "$venv/bin/pip" install -q open3d pymeshlab numpy scipy plyfile trimesh
-fi
+source "$root/bench/peers.sh"
+peers_venv compare "$venv"
 "$mq_venv/bin/python" -c 'import numpy, scipy, plyfile, trimesh' 2>/dev/null ||
   { echo "compare: $mq_venv lacks meshq's packages (see $tools/README.md)" >&2; exit 2; }
 
@@ -51,12 +48,7 @@ gen=$(cd "$root" && cargo bench --bench scaling --no-run --message-format=json 2
       jq -r 'select(.reason=="compiler-artifact" and .target.name=="scaling" and .executable!=null) | .executable' | tail -1)
 fi
 [[ -x $gen ]] || { echo "compare: cannot build benches/scaling.rs" >&2; exit 1; }
-cgal=${CGAL_AFSR:-$target/cgal/cgal_afsr}
-if [[ -z ${CGAL_AFSR:-} && ( ! -x $cgal || $root/bench/cgal_afsr.cpp -nt $cgal ) ]]; then
-  echo "compare: compiling bench/cgal_afsr.cpp (CGAL $(dpkg-query -W -f '${Version}' libcgal-dev 2>/dev/null || echo '?'))" >&2
-  mkdir -p "$(dirname "$cgal")"
-  g++ -O2 -DNDEBUG -std=c++17 "$root/bench/cgal_afsr.cpp" -o "$cgal" -lgmp -lmpfr
-fi
+cgal=$(cgal_afsr_bin compare "$root" "$target")
 
 exec python3 "$root/bench/compare.py" --lot "$lot" --gen "$gen" --cgal "$cgal" --peers-python "$venv/bin/python" \
   --meshq-python "$mq_venv/bin/python" --meshq "$tools/meshq.py" --data "$data" --work "$work" \

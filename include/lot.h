@@ -119,9 +119,18 @@ enum lot_point_status
      */
     LOT_POINT_STATUS_DUPLICATE = 1,
     /**
-     * Not part of the mesh: isolated, an outlier, or where no valid triangle reaches.
+     * Not part of the mesh: isolated, or where no valid triangle reaches.
      */
     LOT_POINT_STATUS_UNUSED = 2,
+    /**
+     * Left out by the denoising step (`lot_params.denoise`): off the local surface, or isolated.
+     */
+    LOT_POINT_STATUS_OUTLIER = 3,
+    /**
+     * Left out by the denoising step as redundant: the representative, a point within the noise
+     * of the overlapping scans, was kept instead.
+     */
+    LOT_POINT_STATUS_THINNED = 4,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -189,6 +198,11 @@ typedef struct lot_params {
      * Refuse clouds with more points than this; 0 means no limit (default).
      */
     size_t max_points;
+    /**
+     * Non-zero: leave outliers out and thin overlapping raw scans to one layer before meshing
+     * (default 0). Points are chosen, never moved.
+     */
+    uint32_t denoise;
 } lot_params;
 
 /**
@@ -240,6 +254,14 @@ typedef struct lot_summary {
      * Wall time of the whole run, in seconds.
      */
     double seconds;
+    /**
+     * Points the denoising step left out as outliers (0 without `lot_params.denoise`).
+     */
+    size_t outliers;
+    /**
+     * Points the denoising step left out as redundant (0 without `lot_params.denoise`).
+     */
+    size_t thinned_points;
 } lot_summary;
 
 /**
@@ -354,7 +376,7 @@ lot_status lot_mesh_copy_triangles(const struct lot_mesh *mesh, uint32_t *indice
 /**
  * Copies what became of each input point: `status[i]` (a `lot_point_status` value) and, when
  * `representative` is not NULL, `representative[i]`: the point that carries point `i` in the
- * mesh (itself unless it is a duplicate). Both arrays hold `capacity` entries; fails with
+ * mesh (itself unless it is a duplicate, or a thinned point when denoising). Both arrays hold `capacity` entries; fails with
  * `LOT_STATUS_BUFFER_TOO_SMALL`, writing nothing, when `capacity < lot_mesh_point_count(mesh)`.
  *
  * # Safety

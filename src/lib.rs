@@ -18,6 +18,7 @@
 pub mod angles;
 mod cloud;
 mod dedup;
+mod denoise;
 mod error;
 mod front;
 mod geometry;
@@ -52,8 +53,13 @@ pub enum PointStatus {
     Used,
     /// Merged into the given point (exactly or nearly coincident); that point carries the mesh.
     Duplicate(u32),
-    /// Not part of the mesh: isolated, an outlier, or in a region no valid triangle reaches.
+    /// Not part of the mesh: isolated, or in a region no valid triangle reaches.
     Unused,
+    /// Left out by the denoising step (`Params::denoise`): off the local surface, or isolated.
+    Outlier,
+    /// Left out by the denoising step as redundant: the given point, within the noise of the
+    /// overlapping scans, was kept instead.
+    Thinned(u32),
 }
 
 /// Counts describing a finished triangulation.
@@ -75,8 +81,12 @@ pub struct Summary {
     pub seeds: usize,
     /// Holes closed by the hole-filling stage.
     pub holes_closed: usize,
-    /// Distinct points that are not vertices of the mesh.
+    /// Distinct points that are not vertices of the mesh (outliers and thinned points excluded).
     pub unused_points: usize,
+    /// Points the denoising step left out as outliers (0 without `Params::denoise`).
+    pub outliers: usize,
+    /// Points the denoising step left out as redundant (0 without `Params::denoise`).
+    pub thinned_points: usize,
     /// Wall time of each stage, in pipeline order.
     pub stage_times: Vec<(Stage, Duration)>,
 }

@@ -36,6 +36,11 @@ pub struct Params {
     pub threads: usize,
     /// Refuse clouds with more points than this (0: no limit).
     pub max_points: usize,
+    /// Denoise raw multi-scan clouds before meshing: leave off-surface outliers out and thin
+    /// overlapping scans to one layer (see the `denoise` module). Points are chosen, never
+    /// moved: the mesh still indexes the caller's points. Off by default: on a clean cloud it
+    /// can only thin sharply curved regions.
+    pub denoise: bool,
 }
 
 impl Default for Params {
@@ -50,6 +55,7 @@ impl Default for Params {
             reseed: true,
             threads: 0,
             max_points: 0,
+            denoise: false,
         }
     }
 }

@@ -9,7 +9,7 @@ use crate::progress::{Reporter, Stage};
 use crate::rules::Rules;
 use crate::unionfind::UnionFind;
 use crate::{Error, Params, PointStatus, Summary, Triangulation};
-use crate::{dedup, holes, seed, tiles, topology};
+use crate::{dedup, denoise, holes, seed, tiles, topology};
 use glam::Vec3;
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -135,6 +135,20 @@ fn run_stages(
     }
     clock.lap(Stage::Duplicates);
 
+    if params.denoise {
+        rep.force(Stage::Denoise, 0.0)?;
+        let verdicts = workers.run(|| denoise::select(&pos, &nbrs, &alive));
+        clock.lap(Stage::Denoise);
+        let before = Denoised {
+            first: &first,
+            caller: &caller,
+            merged: &merged,
+            verdicts: &verdicts,
+            times: clock.times,
+        };
+        return mesh_denoised(source, params, workers, progress, before);
+    }
+
     rep.force(Stage::Growth, 0.0)?;
     let rules = Rules::from_params(params);
     // The intersection guard decides on the caller's own coordinates (see `Builder::exact`).
@@ -222,14 +236,139 @@ fn run_stages(
     }
     let triangles: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|v| caller[v as usize])).collect();
     rep.tick(Stage::Finish, 0.8)?;
+    let status = caller_status(n, &first, &caller, &merged, |i| {
+        if used[i] {
+            PointStatus::Used
+        } else {
+            PointStatus::Unused
+        }
+    });
+    clock.lap(Stage::Finish);
+    rep.force(Stage::Finish, 1.0)?;
+    let mut summary = Summary {
+        points: n,
+        triangles: triangles.len(),
+        boundary_loops,
+        components,
+        seeds,
+        holes_closed,
+        stage_times: clock.times,
+        ..Summary::default()
+    };
+    count_statuses(&mut summary, &status);
+    Ok(Triangulation {
+        triangles,
+        point_status: status,
+        summary,
+    })
+}
+
+/// What the first stages left for a denoised run: the duplicate maps and the denoising verdicts
+/// (internal indices), and the time spent so far.
+struct Denoised<'a> {
+    first: &'a [u32],
+    caller: &'a [u32],
+    merged: &'a [u32],
+    verdicts: &'a [denoise::Verdict],
+    times: Vec<(Stage, std::time::Duration)>,
+}
+
+/// Meshes the points the denoising step kept, as a cloud of their own (so their neighbourhoods
+/// are found among kept points only), and maps the result back to the caller's points.
+fn mesh_denoised(
+    source: &dyn PointSource,
+    params: &Params,
+    workers: &Workers,
+    progress: &mut dyn FnMut(Stage, f32) -> ControlFlow<()>,
+    d: Denoised,
+) -> Result<Triangulation, Error> {
+    let n = source.len();
+    let mut kept: Vec<u32> = d
+        .verdicts
+        .iter()
+        .zip(d.caller)
+        .zip(d.merged)
+        .filter(|((v, _), m)| **v == denoise::Verdict::Keep && **m == NONE)
+        .map(|((_, &c), _)| c)
+        .collect();
+    kept.sort_unstable();
+    let plain = Params {
+        denoise: false,
+        max_points: 0,
+        ..params.clone()
+    };
+    let inner = run_stages(&Subset { source, ids: &kept }, &plain, workers, progress)?;
+    let mut subset_of = vec![NONE; n];
+    for (s, &c) in kept.iter().enumerate() {
+        subset_of[c as usize] = s as u32;
+    }
+    let status = caller_status(n, d.first, d.caller, d.merged, |i| match d.verdicts[i] {
+        denoise::Verdict::Outlier => PointStatus::Outlier,
+        denoise::Verdict::Covered(j) => PointStatus::Thinned(d.caller[j as usize]),
+        denoise::Verdict::Keep => {
+            match inner.point_status[subset_of[d.caller[i] as usize] as usize] {
+                PointStatus::Duplicate(s) => PointStatus::Duplicate(kept[s as usize]),
+                PointStatus::Thinned(s) => PointStatus::Thinned(kept[s as usize]),
+                other => other,
+            }
+        }
+    });
+    let triangles: Vec<[u32; 3]> = inner
+        .triangles
+        .iter()
+        .map(|t| t.map(|s| kept[s as usize]))
+        .collect();
+    // The first stages ran twice (on all points, then on the kept ones): one time per stage.
+    let mut stage_times = d.times;
+    for (stage, t) in inner.summary.stage_times {
+        match stage_times.iter_mut().find(|(s, _)| *s == stage) {
+            Some((_, sum)) => *sum += t,
+            None => stage_times.push((stage, t)),
+        }
+    }
+    let mut summary = Summary {
+        points: n,
+        stage_times,
+        ..inner.summary
+    };
+    count_statuses(&mut summary, &status);
+    Ok(Triangulation {
+        triangles,
+        point_status: status,
+        summary,
+    })
+}
+
+/// The points of `source` listed in `ids`, as a cloud of their own.
+struct Subset<'a> {
+    source: &'a dyn PointSource,
+    ids: &'a [u32],
+}
+
+impl PointSource for Subset<'_> {
+    fn len(&self) -> usize {
+        self.ids.len()
+    }
+    fn point(&self, i: usize) -> [f64; 3] {
+        self.source.point(self.ids[i] as usize)
+    }
+}
+
+/// The status of every caller point: exact duplicates (`first`) and near duplicates (`merged`,
+/// internal indices) point at their representative, the rest get `meshed(internal index)`.
+fn caller_status(
+    n: usize,
+    first: &[u32],
+    caller: &[u32],
+    merged: &[u32],
+    meshed: impl Fn(usize) -> PointStatus,
+) -> Vec<PointStatus> {
     let mut status = vec![PointStatus::Unused; n];
     for (i, &c) in caller.iter().enumerate() {
         status[c as usize] = if merged[i] != NONE {
             PointStatus::Duplicate(caller[merged[i] as usize])
-        } else if used[i] {
-            PointStatus::Used
         } else {
-            PointStatus::Unused
+            meshed(i)
         };
     }
     for i in 0..n {
@@ -241,33 +380,17 @@ fn run_stages(
             };
         }
     }
-    let merged_duplicates = status
-        .iter()
-        .filter(|s| matches!(s, PointStatus::Duplicate(_)))
-        .count();
-    let unused_points = status
-        .iter()
-        .filter(|s| matches!(s, PointStatus::Unused))
-        .count();
-    clock.lap(Stage::Finish);
-    rep.force(Stage::Finish, 1.0)?;
-    let summary = Summary {
-        points: n,
-        distinct_points: n - merged_duplicates,
-        merged_duplicates,
-        triangles: triangles.len(),
-        boundary_loops,
-        components,
-        seeds,
-        holes_closed,
-        unused_points,
-        stage_times: clock.times,
-    };
-    Ok(Triangulation {
-        triangles,
-        point_status: status,
-        summary,
-    })
+    status
+}
+
+/// Fills the summary's per-status counts from the statuses.
+fn count_statuses(summary: &mut Summary, status: &[PointStatus]) {
+    let count = |f: fn(&PointStatus) -> bool| status.iter().filter(|s| f(s)).count();
+    summary.merged_duplicates = count(|s| matches!(s, PointStatus::Duplicate(_)));
+    summary.distinct_points = status.len() - summary.merged_duplicates;
+    summary.unused_points = count(|s| matches!(s, PointStatus::Unused));
+    summary.outliers = count(|s| matches!(s, PointStatus::Outlier));
+    summary.thinned_points = count(|s| matches!(s, PointStatus::Thinned(_)));
 }
 
 /// Whether all live points lie on one line, up to the rounding of their own f32 coordinates

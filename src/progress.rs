@@ -16,6 +16,8 @@ pub enum Stage {
     Neighbours,
     /// Merging coincident and near-coincident points.
     Duplicates,
+    /// Leaving out outliers and thinning overlapping scans (only with `Params::denoise`).
+    Denoise,
     /// Growing the mesh from seed triangles.
     Growth,
     /// Closing small holes left by the front.
@@ -32,6 +34,7 @@ impl Stage {
             Stage::Grid => "grid",
             Stage::Neighbours => "neighbours",
             Stage::Duplicates => "duplicates",
+            Stage::Denoise => "denoise",
             Stage::Growth => "growth",
             Stage::Holes => "holes",
             Stage::Finish => "finish",

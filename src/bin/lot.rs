@@ -145,6 +145,11 @@ struct Cli {
           default_value_t = Params::default().max_points)]
     max_points: usize,
 
+    /// Denoise a raw multi-scan cloud first: leave off-surface outliers out and thin overlapping
+    /// scans to one layer (points are chosen, never moved; off by default).
+    #[arg(long, help_heading = "Triangulation")]
+    denoise: bool,
+
     /// No progress bar and no summary line (errors are still reported).
     #[arg(short, long, help_heading = "Reporting")]
     quiet: bool,
@@ -158,7 +163,7 @@ struct Cli {
     json: bool,
 
     /// Also write what became of each point: line i+1 is point i, `used`, `duplicate J` (merged
-    /// into point J) or `unused`.
+    /// into point J), `unused`, or with --denoise `outlier` or `thinned J` (point J was kept).
     #[arg(long, help_heading = "Reporting", value_name = "FILE")]
     status: Option<PathBuf>,
 }
@@ -175,6 +180,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("reseed", "--no-reseed"),
     ("threads", "--threads"),
     ("max_points", "--max-points"),
+    ("denoise", "--denoise"),
 ];
 
 fn flag_of(field: &str) -> &str {
@@ -197,6 +203,7 @@ impl Cli {
             reseed: !self.no_reseed,
             threads: self.threads,
             max_points: self.max_points,
+            denoise: self.denoise,
             // Fields added to Params later keep their defaults until they get a flag (the test
             // `every_params_field_has_a_flag` fails meanwhile).
             ..Params::default()
@@ -298,6 +305,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         format,
         cloud: &cloud,
         mesh: &mesh,
+        denoise: cli.denoise,
         read: read_time,
         write: write_time,
         total: start.elapsed(),
@@ -477,6 +485,8 @@ fn write_status(out: &mut impl Write, status: &[PointStatus]) -> std::io::Result
             PointStatus::Used => out.write_all(b"used\n")?,
             PointStatus::Duplicate(of) => writeln!(out, "duplicate {of}")?,
             PointStatus::Unused => out.write_all(b"unused\n")?,
+            PointStatus::Outlier => out.write_all(b"outlier\n")?,
+            PointStatus::Thinned(by) => writeln!(out, "thinned {by}")?,
         }
     }
     out.flush()
@@ -493,11 +503,12 @@ struct Progress {
 }
 
 /// The stages in order, for the `[3/7]` counter.
-const STAGES: [Stage; 7] = [
+const STAGES: [Stage; 8] = [
     Stage::Validate,
     Stage::Grid,
     Stage::Neighbours,
     Stage::Duplicates,
+    Stage::Denoise,
     Stage::Growth,
     Stage::Holes,
     Stage::Finish,
@@ -557,6 +568,7 @@ struct Report<'a> {
     format: MeshFormat,
     cloud: &'a PointCloud,
     mesh: &'a Triangulation,
+    denoise: bool,
     read: Duration,
     write: Duration,
     total: Duration,
@@ -596,6 +608,8 @@ impl Report<'_> {
             "seeds": s.seeds,
             "holes_closed": s.holes_closed,
             "unused_points": s.unused_points,
+            "outliers": s.outliers,
+            "thinned_points": s.thinned_points,
             "min_angle_deg": {
                 "mean": a.mean_min_angle_deg,
                 "share_below": below,
@@ -623,6 +637,10 @@ impl Report<'_> {
         line("seeds", s.seeds.to_string());
         line("holes closed", s.holes_closed.to_string());
         line("unused points", s.unused_points.to_string());
+        if self.denoise {
+            line("outliers", s.outliers.to_string());
+            line("thinned points", s.thinned_points.to_string());
+        }
         let a = self.angles();
         let pct = |x: f64| format!("{:.2}%", 100.0 * x);
         line("min angle mean", format!("{:.1}°", a.mean_min_angle_deg));

@@ -20,8 +20,13 @@ pub enum lot_point_status {
     Used = 0,
     /// Merged into another, (nearly) coincident point, which carries the mesh.
     Duplicate = 1,
-    /// Not part of the mesh: isolated, an outlier, or where no valid triangle reaches.
+    /// Not part of the mesh: isolated, or where no valid triangle reaches.
     Unused = 2,
+    /// Left out by the denoising step (`lot_params.denoise`): off the local surface, or isolated.
+    Outlier = 3,
+    /// Left out by the denoising step as redundant: the representative, a point within the noise
+    /// of the overlapping scans, was kept instead.
+    Thinned = 4,
 }
 
 /// Counts describing a finished triangulation (`lot_mesh_summary`). The struct only grows, by
@@ -51,10 +56,17 @@ pub struct lot_summary {
     pub unused_points: usize,
     /// Wall time of the whole run, in seconds.
     pub seconds: f64,
+    /// Points the denoising step left out as outliers (0 without `lot_params.denoise`).
+    pub outliers: usize,
+    /// Points the denoising step left out as redundant (0 without `lot_params.denoise`).
+    pub thinned_points: usize,
 }
 
 /// The `struct_size` values accepted by `lot_mesh_summary_sized`, oldest first.
-const KNOWN_SUMMARY_SIZES: [usize; 1] = [size_of::<lot_summary>()];
+const KNOWN_SUMMARY_SIZES: [usize; 2] = [
+    std::mem::offset_of!(lot_summary, outliers),
+    size_of::<lot_summary>(),
+];
 
 impl lot_summary {
     fn of(t: &Triangulation) -> Self {
@@ -71,6 +83,8 @@ impl lot_summary {
             holes_closed: s.holes_closed,
             unused_points: s.unused_points,
             seconds: s.stage_times.iter().map(|(_, d)| d.as_secs_f64()).sum(),
+            outliers: s.outliers,
+            thinned_points: s.thinned_points,
         }
     }
 }
@@ -182,7 +196,7 @@ pub unsafe extern "C" fn lot_mesh_copy_triangles(
 
 /// Copies what became of each input point: `status[i]` (a `lot_point_status` value) and, when
 /// `representative` is not NULL, `representative[i]`: the point that carries point `i` in the
-/// mesh (itself unless it is a duplicate). Both arrays hold `capacity` entries; fails with
+/// mesh (itself unless it is a duplicate, or a thinned point when denoising). Both arrays hold `capacity` entries; fails with
 /// `LOT_STATUS_BUFFER_TOO_SMALL`, writing nothing, when `capacity < lot_mesh_point_count(mesh)`.
 ///
 /// # Safety
@@ -209,6 +223,8 @@ pub unsafe extern "C" fn lot_mesh_copy_point_status(
                 PointStatus::Used => (lot_point_status::Used, i as u32),
                 PointStatus::Duplicate(of) => (lot_point_status::Duplicate, of),
                 PointStatus::Unused => (lot_point_status::Unused, i as u32),
+                PointStatus::Outlier => (lot_point_status::Outlier, i as u32),
+                PointStatus::Thinned(by) => (lot_point_status::Thinned, by),
             };
             // SAFETY: `i < n <= capacity`, and the caller guarantees `capacity` writable u32 in
             // each non-NULL array.

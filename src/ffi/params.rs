@@ -41,11 +41,17 @@ pub struct lot_params {
     pub threads: u32,
     /// Refuse clouds with more points than this; 0 means no limit (default).
     pub max_points: usize,
+    /// Non-zero: leave outliers out and thin overlapping raw scans to one layer before meshing
+    /// (default 0). Points are chosen, never moved.
+    pub denoise: u32,
 }
 
 /// The `struct_size` values this library accepts: the size of every published version of
 /// `lot_params`, oldest first. Append the new size when the struct grows.
-const KNOWN_SIZES: [usize; 1] = [size_of::<lot_params>()];
+const KNOWN_SIZES: [usize; 2] = [
+    std::mem::offset_of!(lot_params, denoise),
+    size_of::<lot_params>(),
+];
 
 impl lot_params {
     /// The C struct for `p`, claiming `struct_size`. One line per field.
@@ -61,6 +67,7 @@ impl lot_params {
             reseed: p.reseed as u32,
             threads: saturate(p.threads),
             max_points: p.max_points,
+            denoise: p.denoise as u32,
         }
     }
 
@@ -78,6 +85,7 @@ impl lot_params {
             reseed: self.reseed != 0,
             threads: self.threads as usize,
             max_points: self.max_points,
+            denoise: self.denoise != 0,
             ..Params::default()
         }
     }
@@ -182,6 +190,7 @@ mod tests {
             reseed: false,
             threads: 3,
             max_points: 1234,
+            denoise: true,
             ..Params::default()
         };
         assert_eq!(

@@ -7,9 +7,10 @@ DIR/addons/ must hold the installed add-on (run_test.sh unpacks the packaged zip
 each cloud: import the PLY with Blender's importer, run bpy.ops.mesh.lot_triangulate, and check
 the result with bmesh: as many faces as the lot CLI makes from the same file, all triangles, no
 non-manifold edge or vertex, consistent orientation. The first cloud is also meshed into a new
-object, the refusal of a mesh that already has faces and the cancel path are checked, and with
---render the mesh is rendered with Cycles on the CPU. Any failed check raises, so Blender exits
-with code 2 (without --python-exit-code an uncaught exception would exit 0).
+object and with Denoise raw scans (against the CLI's --denoise), the refusal of a mesh that
+already has faces and the cancel path are checked, and with --render the mesh is rendered with
+Cycles on the CPU. Any failed check raises, so Blender exits with code 2 (without
+--python-exit-code an uncaught exception would exit 0).
 """
 
 import argparse
@@ -43,12 +44,12 @@ class Checks:
             self.failed.append(what)
 
 
-def cli_triangles(cli, cloud):
-    """The lot command line's triangle count for the same file: the reference."""
+def cli_summary(cli, cloud, *flags):
+    """The lot command line's counts for the same file (with ``flags``): the reference."""
     with tempfile.TemporaryDirectory() as folder:
-        run = subprocess.run([cli, cloud, "-o", os.path.join(folder, "mesh.ply"), "--json", "-q"],
-                             check=True, capture_output=True, text=True)
-    return json.loads(run.stdout)["triangles"]
+        run = subprocess.run([cli, cloud, "-o", os.path.join(folder, "mesh.ply"), "--json", "-q",
+                              *flags], check=True, capture_output=True, text=True)
+    return json.loads(run.stdout)
 
 
 def import_ply(path):
@@ -84,6 +85,31 @@ def check_mesh(checks, obj, expected_faces, label):
         print(f"blender test: {label}: {len(bm.verts)} vertices, {boundary} boundary edges")
     finally:
         bm.free()
+
+
+def check_denoise(checks, obj, cli, cloud, label):
+    """Denoise raw scans is off by default; on, it reaches lot: the CLI's --denoise mesh, with
+    the outliers and thinned points left out as loose vertices."""
+    prop = bpy.ops.mesh.lot_triangulate.get_rna_type().properties["denoise"]
+    checks.check(prop.type == "BOOLEAN" and prop.default is False
+                 and prop.name == "Denoise raw scans",
+                 f"{label}: Denoise raw scans is a switch, off by default ({prop.default})")
+    reference = cli_summary(cli, cloud, "--denoise")
+    result = bpy.ops.mesh.lot_triangulate(new_object=True, denoise=True)
+    denoised = bpy.context.active_object
+    checks.check(result == {"FINISHED"} and denoised is not obj, f"{label}: denoise {result}")
+    check_mesh(checks, denoised, reference["triangles"], f"{label} (denoise)")
+    mesh = denoised.data
+    on_faces = numpy.zeros(len(mesh.vertices), dtype=bool)
+    corners = numpy.empty(len(mesh.loops), dtype=numpy.int32)
+    mesh.loops.foreach_get("vertex_index", corners)
+    on_faces[corners] = True
+    left_out = reference["outliers"] + reference["thinned_points"]
+    used = reference["distinct_points"] - reference["unused_points"] - left_out
+    checks.check(left_out > 0 and int(on_faces.sum()) == used,
+                 f"{label} (denoise): {int(on_faces.sum())} vertices on faces, the CLI uses {used} "
+                 f"({reference['outliers']} outliers, {reference['thinned_points']} thinned)")
+    bpy.data.objects.remove(denoised)
 
 
 def check_cancel(checks, obj):
@@ -172,7 +198,7 @@ def main():
 
     for number, cloud in enumerate(args.clouds):
         label = os.path.basename(cloud)
-        expected = cli_triangles(args.cli, cloud)
+        expected = cli_summary(args.cli, cloud)["triangles"]
         obj = import_ply(cloud)
         points = len(obj.data.vertices)
         checks.check(points > 0 and not obj.data.polygons, f"{label}: imported {points} points")
@@ -195,6 +221,8 @@ def main():
         new = bpy.context.active_object
         checks.check(result == {"FINISHED"} and new is not obj, f"{label}: New Object {result}")
         check_mesh(checks, new, expected, f"{label} (new object)")
+        bpy.context.view_layer.objects.active = obj
+        check_denoise(checks, obj, args.cli, cloud, label)
         check_cancel(checks, obj)
         if args.render:
             bpy.data.objects.remove(obj)

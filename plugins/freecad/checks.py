@@ -21,9 +21,9 @@ class Checks:
             self.failed.append(what)
 
 
-def cli_summary(cli, cloud):
-    """The lot command line's counts for the same file: the reference."""
+def cli_summary(cli, cloud, *flags):
+    """The lot command line's counts for the same file (with ``flags``): the reference."""
     with tempfile.TemporaryDirectory() as folder:
-        run = subprocess.run([cli, cloud, "-o", os.path.join(folder, "mesh.ply"), "--json", "-q"],
-                             check=True, capture_output=True, text=True)
+        run = subprocess.run([cli, cloud, "-o", os.path.join(folder, "mesh.ply"), "--json", "-q",
+                              *flags], check=True, capture_output=True, text=True)
     return json.loads(run.stdout)

@@ -9,8 +9,9 @@ For each cloud: Points.insert the PLY, mesh it with lot_freecad.triangulate (wha
 command runs), and check with FreeCAD's own mesh checks: as many facets and components as the
 lot CLI reports, no non-manifolds, no self-intersections, uniform orientation; then save the
 document as FCStd, close it, reopen it and find the mesh again. The first cloud also checks that
-bad parameters and a cancel raise and add nothing, and that the mesh follows the points'
-Placement. freecadcmd exits 0 on an uncaught exception, so the result is an explicit exit code.
+bad parameters and a cancel raise and add nothing, that denoise=True gives the CLI's --denoise
+mesh, and that the mesh follows the points' Placement. freecadcmd exits 0 on an uncaught
+exception, so the result is an explicit exit code.
 """
 
 import os
@@ -34,7 +35,8 @@ def load_points(cloud):
 
 def check_mesh(checks, feature, reference, label):
     mesh = feature.Mesh
-    used = reference["distinct_points"] - reference["unused_points"]
+    used = (reference["distinct_points"] - reference["unused_points"] - reference["outliers"]
+            - reference["thinned_points"])
     checks.check(feature.TypeId == "Mesh::Feature", f"{label}: a {feature.TypeId}")
     checks.check(mesh.CountFacets == reference["triangles"],
                  f"{label}: {mesh.CountFacets} facets, the lot CLI makes {reference['triangles']}")
@@ -82,6 +84,18 @@ def check_failures_add_nothing(checks, lot, lot_freecad, points, label):
                  f"{label}: a cancel raises CancelledError and adds nothing")
 
 
+def check_denoise(checks, lot, lot_freecad, points, reference, label):
+    """denoise is off by default and, on, gives the CLI's --denoise mesh, its counts in Label2."""
+    checks.check(lot.defaults()["denoise"] is False, f"{label}: denoise is off by default")
+    feature = lot_freecad.triangulate(points, name="denoised", denoise=True)
+    check_mesh(checks, feature, reference, f"{label} (denoise)")
+    counts = (f"{reference['outliers']} outliers, "
+              f"{reference['thinned_points']} thinned points")
+    checks.check(reference["thinned_points"] > 0 and feature.Label2.endswith(counts),
+                 f"{label} (denoise): {feature.Label2}")
+    points.Document.removeObject(feature.Name)
+
+
 def check_placement(checks, lot_freecad, points, facets, label):
     """The mesh is made in the points' own coordinates and placed like them."""
     points.Placement = FreeCAD.Placement(FreeCAD.Vector(10, -5, 2),
@@ -125,9 +139,11 @@ def main():
                      f"{label}: Points.insert read {points.Points.CountPoints} points")
         feature = lot_freecad.triangulate(points)
         check_mesh(checks, feature, reference, label)
-        print(f"freecad test: {label}: {feature.Label2}")
+        checks.check("outliers" not in feature.Label2, f"{label}: {feature.Label2}")
         if number == 0:
             check_failures_add_nothing(checks, lot, lot_freecad, points, label)
+            check_denoise(checks, lot, lot_freecad, points,
+                          cli_summary(cli, cloud, "--denoise"), label)
             check_placement(checks, lot_freecad, points, reference["triangles"], label)
         document.recompute()
         check_save_and_reopen(checks, document, feature, work, label)

@@ -45,6 +45,10 @@ def main():
     # The float widgets round to 4 decimals (1/3 shows as 0.3333).
     checks.check(all(abs(shown[name] - value) < 1e-4 for name, value in defaults.items()),
                  "the task panel shows lot's defaults")
+    denoise = panel.widgets["denoise"]
+    checks.check(denoise.metaObject().className() == "QCheckBox" and not denoise.isChecked()
+                 and denoise.toolTip().startswith("Leave off-surface outliers out"),
+                 "the task panel has Denoise raw scans, unchecked, with its tooltip")
     FreeCADGui.Control.closeDialog()
     FreeCADGui.Control.showDialog(panel)
     checks.check(panel.accept(), "OK meshes the cloud")

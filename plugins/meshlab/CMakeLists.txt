@@ -142,6 +142,12 @@ foreach(_cloud paper_ball_441 paper_beethoven_2655 cgal_kitten_5210 stanford_bun
                    "${LOT_DATA_DIR}/${_cloud}.ply" "${_work}")
   list(APPEND _meshlab_tests meshlab_${_short})
 endforeach()
+# "Denoise raw scans" on: the committed kitten (always there), against `lot --denoise`.
+add_test(NAME meshlab_denoise
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/meshlab_cloud.sh" "${LOT_MESHLAB_PREFIX}"
+                 $<TARGET_FILE:lot_meshlab_check> "${LOT_MESHLAB_CLI}" "${_mlx}"
+                 "${PROJECT_SOURCE_DIR}/tests/data/kitten.ply" "${_work}" --denoise)
+list(APPEND _meshlab_tests meshlab_denoise)
 add_test(NAME meshlab_errors
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/meshlab_errors.sh" "${LOT_MESHLAB_PREFIX}"
                  $<TARGET_FILE:lot_meshlab_check> "${_mlx}" "${_work}/errors")

@@ -7,6 +7,7 @@
 #include <vcg/complex/algorithms/update/bounding.h>
 #include <vcg/complex/algorithms/update/normal.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -23,7 +24,8 @@ namespace {
 const char *const kFilterName = "Surface Reconstruction: Local Optimum Triangulation";
 
 /// lot's stages in the order they run, with their share of MeshLab's progress bar (percent)
-/// and the message shown beside it.
+/// and the message shown beside it. "denoise" runs only with the Denoise parameter, and then the
+/// first four stages run again on the points it kept (the bar does not go back for them).
 struct Stage {
     const char *name;
     int begin;
@@ -35,7 +37,8 @@ const Stage kStages[] = {
     {"grid", 2, 6, "lot: building the spatial grid"},
     {"neighbours", 6, 25, "lot: finding nearest neighbours"},
     {"duplicates", 25, 30, "lot: merging duplicate points"},
-    {"growth", 30, 90, "lot: growing the mesh"},
+    {"denoise", 30, 35, "lot: leaving out outliers, thinning overlapping scans"},
+    {"growth", 35, 90, "lot: growing the mesh"},
     {"holes", 90, 96, "lot: closing small holes"},
     {"finish", 96, 99, "lot: orienting and counting"},
 };
@@ -52,6 +55,7 @@ const char *const max_hole_edges = "max_hole_edges";
 const char *const reseed = "reseed";
 const char *const threads = "threads";
 const char *const max_points = "max_points";
+const char *const denoise = "denoise";
 const char *const new_layer = "new_layer";
 }  // namespace name
 
@@ -92,7 +96,9 @@ QString FilterLotPlugin::filterInfo(FilterIDType filter) const {
                "The result is edge- and vertex-manifold (no bowties) and consistently oriented; "
                "its vertices are the layer's vertices, in their order, with their colours, "
                "normals and quality. Points that no valid triangle reaches stay as unreferenced "
-               "vertices; (near-)duplicate points are merged into the first one.<br><br>"
+               "vertices; (near-)duplicate points are merged into the first one. With <i>Denoise "
+               "raw scans</i> (off by default), off-surface outliers and the points of "
+               "overlapping scans thinned to one layer stay as unreferenced vertices too.<br><br>"
                "Every parameter is lot's, with lot's default; untouched, the filter gives the "
                "same triangles as the <tt>lot</tt> command line. lot %1.<br><br>"
                "See: <i>Wang et al.</i>, <b>\"Local Optimum Triangulation for Unorganized Points "
@@ -148,6 +154,10 @@ void FilterLotPlugin::initParameterSet(QAction *action, MeshModel &, RichParamet
         "Worker threads for the parallel stages; 0 means all cores. The mesh does not depend on it."));
     parameters.addParam(RichInt(name::max_points, static_cast<int>(d.max_points), "Max points",
         "Refuse layers with more vertices than this (an error instead of a long run); 0 means no limit."));
+    parameters.addParam(RichBool(name::denoise, d.denoise != 0, "Denoise raw scans",
+        "Leave off-surface outliers out and thin overlapping scans to one layer; points are chosen, "
+        "never moved (the left-out points stay as unreferenced vertices). For raw multi-scan clouds; "
+        "off by default, since on a clean cloud it can only thin sharply curved regions."));
     parameters.addParam(RichBool(name::new_layer, false, "Create a new layer",
         "Off: the triangles are added to the current layer, whose vertices stay as they are. "
         "On: a new layer \"<name> (lot)\" gets a copy of the vertices and the triangles, and the "
@@ -228,18 +238,22 @@ bool FilterLotPlugin::triangulate(MeshDocument &md, const RichParameterList &par
     raw.max_edge_distance_ratio = snap_to_default(parameters.getFloat(name::max_edge_distance_ratio), defaults.max_edge_distance_ratio);
     raw.duplicate_tolerance = snap_to_default(parameters.getFloat(name::duplicate_tolerance), defaults.duplicate_tolerance);
     raw.reseed = parameters.getBool(name::reseed) ? 1 : 0;
+    raw.denoise = parameters.getBool(name::denoise) ? 1 : 0;
 
     // lot's per-stage fraction -> one 0..100 bar with the stage's name. vcg::CallBackPos has no
-    // user data: the lambda carries cb. A callback returning false cancels.
-    const lot::Progress progress = [cb](float fraction, const char *stage) {
+    // user data: the lambda carries cb. A callback returning false cancels. The bar never goes
+    // back: after "denoise" the first stages run again, on the points it kept.
+    int shown = 0;
+    const lot::Progress progress = [cb, &shown](float fraction, const char *stage) {
         if (cb == nullptr) return true;
         for (const Stage &s : kStages) {
             if (std::strcmp(s.name, stage) == 0) {
                 const int percent = s.begin + static_cast<int>(fraction * static_cast<float>(s.end - s.begin));
-                return cb(percent, s.message);
+                shown = std::max(shown, percent);
+                return cb(shown, s.message);
             }
         }
-        return cb(0, stage);
+        return cb(shown, stage);
     };
 
     lot::Mesh mesh(nullptr);
@@ -294,10 +308,14 @@ bool FilterLotPlugin::triangulate(MeshDocument &md, const RichParameterList &par
     if (target->hasDataMask(MeshModel::MM_VERTFACETOPO)) target->updateDataMask(MeshModel::MM_VERTFACETOPO);
 
     const lot_summary s = mesh.summary();
-    Log("lot %s: %zu triangles on %zu points (%zu merged as duplicates, %zu unused), %zu boundary loops, "
+    // with Denoise, what it left out (unreferenced vertices, like the unused points)
+    const QByteArray left_out = raw.denoise
+        ? QString(", %1 outliers, %2 thinned").arg(s.outliers).arg(s.thinned_points).toUtf8()
+        : QByteArray();
+    Log("lot %s: %zu triangles on %zu points (%zu merged as duplicates, %zu unused%s), %zu boundary loops, "
         "%zu components, %zu seeds, %zu holes closed, %.2f s",
-        lot_version_string(), s.triangles, s.points, s.merged_duplicates, s.unused_points, s.boundary_loops,
-        s.components, s.seeds, s.holes_closed, s.seconds);
+        lot_version_string(), s.triangles, s.points, s.merged_duplicates, s.unused_points, left_out.constData(),
+        s.boundary_loops, s.components, s.seeds, s.holes_closed, s.seconds);
     if (cb) cb(100, "lot: done");
     return true;
 }

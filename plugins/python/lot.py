@@ -7,6 +7,8 @@ a plain interpreter). NumPy is used when the caller passes NumPy arrays, never r
     >>> import lot
     >>> triangles = lot.triangulate(points)                # (n, 3) uint32 for a NumPy input
     >>> triangles, summary = lot.triangulate_with_summary(points, k=32)
+    >>> triangles, summary, status, representative = lot.triangulate_with_status(points,
+    ...                                                                          denoise=True)
 
 The shared library is found, in order, at the ``library`` argument, the ``LOT_LIBRARY``
 environment variable, next to this file (where the add-ons ship it), then the system's library
@@ -26,12 +28,18 @@ __all__ = [
     "CancelledError",
     "LotError",
     "PARAMETERS",
+    "POINT_DUPLICATE",
+    "POINT_OUTLIER",
+    "POINT_THINNED",
+    "POINT_UNUSED",
+    "POINT_USED",
     "Parameter",
     "Summary",
     "defaults",
     "library_path",
     "load_library",
     "triangulate",
+    "triangulate_with_status",
     "triangulate_with_summary",
     "version",
 ]
@@ -44,6 +52,13 @@ HEADER_VERSION = "0.1.0"
 STATUS_OK = 0
 STATUS_INVALID_PARAMETER = 2
 STATUS_CANCELLED = 7
+
+# lot_point_status values: what became of each input point (``triangulate_with_status``).
+POINT_USED = 0  # a vertex of at least one triangle
+POINT_DUPLICATE = 1  # merged into a (nearly) coincident point, its representative
+POINT_UNUSED = 2  # not part of the mesh: isolated, or where no valid triangle reaches
+POINT_OUTLIER = 3  # left out by denoising: off the local surface, or isolated
+POINT_THINNED = 4  # left out by denoising as redundant: its representative was kept instead
 
 
 class LotError(RuntimeError):
@@ -76,6 +91,7 @@ class _Params(ctypes.Structure):
         ("reseed", ctypes.c_uint32),
         ("threads", ctypes.c_uint32),
         ("max_points", ctypes.c_size_t),
+        ("denoise", ctypes.c_uint32),
     ]
 
 
@@ -92,6 +108,8 @@ class _Summary(ctypes.Structure):
         ("holes_closed", ctypes.c_size_t),
         ("unused_points", ctypes.c_size_t),
         ("seconds", ctypes.c_double),
+        ("outliers", ctypes.c_size_t),
+        ("thinned_points", ctypes.c_size_t),
     ]
 
 
@@ -135,6 +153,9 @@ PARAMETERS = (
               "Worker threads, 0 for all cores (the mesh does not depend on it)", 0, 1024),
     Parameter("max_points", int, "Max points",
               "Refuse clouds with more points than this, 0 for no limit", 0, None),
+    Parameter("denoise", bool, "Denoise raw scans",
+              "Leave off-surface outliers out and thin overlapping scans to one layer; points "
+              "are chosen, never moved"),
 )
 _PARAMETER_NAMES = frozenset(p.name for p in PARAMETERS)
 
@@ -153,6 +174,8 @@ class Summary:
     holes_closed: int
     unused_points: int
     seconds: float
+    outliers: int  # left out by denoising (0 without ``denoise``)
+    thinned_points: int  # left out by denoising as redundant (0 without ``denoise``)
 
 
 # --- Loading the library -----------------------------------------------------------------------
@@ -232,7 +255,9 @@ def _declare(lib):
 
 def _check_struct_sizes(lib, path):
     """The library refuses a struct_size that is no version of its struct; a refusal here means
-    this file no longer mirrors the header the library was built from."""
+    this file mirrors a newer header than the library was built from (or a wrong one). The
+    library also accepts the sizes of older headers, so a binding left behind the header still
+    loads, without the new fields: test_lot.py compares these structs with include/lot.h."""
     params = _Params()
     status = lib.lot_params_init_sized(ctypes.byref(params), ctypes.sizeof(_Params))
     if status != STATUS_OK:
@@ -332,8 +357,9 @@ class _Progress:
         return 1 if keep_going is False else 0
 
 
-def triangulate_with_summary(points, *, progress=None, library=None, **params):
-    """Like ``triangulate``, and also returns the run's ``Summary``: ``(triangles, summary)``."""
+def _run(points, progress, library, params, with_status):
+    """Triangulates; returns (triangles, summary, status, representative), the last two None
+    unless ``with_status``."""
     lib = load_library(library)
     c_params = _params(lib, params)
     keep_alive, address, count, is_double = _point_buffer(points)
@@ -350,16 +376,41 @@ def triangulate_with_summary(points, *, progress=None, library=None, **params):
         raise reporter.exception
     if status != STATUS_OK:
         raise _error(lib, status)
+    as_numpy = _numpy_if_array(points)
+    point_status = representative = None
     try:
-        triangles = _copy_triangles(lib, mesh, as_numpy=_numpy_if_array(points))
+        triangles = _copy_triangles(lib, mesh, as_numpy)
         summary = _Summary()
         status = lib.lot_mesh_summary_sized(mesh, ctypes.byref(summary), ctypes.sizeof(_Summary))
         if status != STATUS_OK:
-            raise _error(lib, status)
+            raise _error(lib, status, f"this binding's lot_summary is {ctypes.sizeof(_Summary)} "
+                                      f"bytes (header {HEADER_VERSION})")
+        if with_status:
+            point_status, representative = _copy_point_status(lib, mesh, as_numpy)
     finally:
         lib.lot_mesh_free(mesh)
     fields = (f.name for f in dataclasses.fields(Summary))
-    return triangles, Summary(**{name: getattr(summary, name) for name in fields})
+    summary = Summary(**{name: getattr(summary, name) for name in fields})
+    return triangles, summary, point_status, representative
+
+
+def triangulate_with_summary(points, *, progress=None, library=None, **params):
+    """Like ``triangulate``, and also returns the run's ``Summary``: ``(triangles, summary)``."""
+    triangles, summary, _, _ = _run(points, progress, library, params, with_status=False)
+    return triangles, summary
+
+
+def triangulate_with_status(points, *, progress=None, library=None, **params):
+    """Like ``triangulate``, and also says what became of each point:
+    ``(triangles, summary, status, representative)``.
+
+    ``status[i]`` is one of ``POINT_USED``, ``POINT_DUPLICATE``, ``POINT_UNUSED``, and with
+    ``denoise=True`` also ``POINT_OUTLIER`` or ``POINT_THINNED``; ``representative[i]`` is the
+    point that carries point ``i`` in the mesh: itself, except for a duplicate (the point it
+    was merged into) or a thinned point (the point kept instead). Both are ``numpy.uint32``
+    arrays for a NumPy input, lists of ints otherwise, one entry per input point.
+    """
+    return _run(points, progress, library, params, with_status=True)
 
 
 def triangulate(points, *, progress=None, library=None, **params):
@@ -374,7 +425,7 @@ def triangulate(points, *, progress=None, library=None, **params):
     ``library`` is an explicit path to liblot. Other keyword arguments set ``lot_params``
     fields (``PARAMETERS``). Failures raise ``LotError`` carrying lot's detail message.
     """
-    triangles, _ = triangulate_with_summary(points, progress=progress, library=library, **params)
+    triangles, _, _, _ = _run(points, progress, library, params, with_status=False)
     return triangles
 
 
@@ -392,3 +443,22 @@ def _copy_triangles(lib, mesh, as_numpy):
     if as_numpy is not None:
         return triangles
     return [tuple(buffer[i:i + 3]) for i in range(0, len(buffer), 3)]
+
+
+def _copy_point_status(lib, mesh, as_numpy):
+    count = lib.lot_mesh_point_count(mesh)
+    if as_numpy is not None:
+        status = as_numpy.empty(count, dtype=as_numpy.uint32)
+        representative = as_numpy.empty(count, dtype=as_numpy.uint32)
+        addresses = (status.ctypes.data, representative.ctypes.data) if count else (None, None)
+    else:
+        status = array("I", bytes(4 * count))
+        representative = array("I", bytes(4 * count))
+        addresses = (status.buffer_info()[0], representative.buffer_info()[0]) if count \
+            else (None, None)
+    result = lib.lot_mesh_copy_point_status(mesh, *addresses, count)
+    if result != STATUS_OK:
+        raise _error(lib, result)
+    if as_numpy is not None:
+        return status, representative
+    return status.tolist(), representative.tolist()

@@ -14,7 +14,9 @@ import numpy
 from . import lot
 
 # lot's stages, in the order a run goes through them: the progress bar counts whole stages.
-STAGES = ("validate", "grid", "neighbours", "duplicates", "growth", "holes", "finish")
+# "denoise" runs only with the Denoise parameter, and then the first four stages run again on
+# the points it kept; the bar does not go back for them.
+STAGES = ("validate", "grid", "neighbours", "duplicates", "denoise", "growth", "holes", "finish")
 
 
 class _Job:
@@ -31,24 +33,24 @@ class _Job:
         self.stage = STAGES[0]
         self.cancel = False
         self.triangles = None
+        self.summary = None
         self.error = None
+        self.progress_value = 0.0
         self.on_progress = None
-
-    @property
-    def progress_value(self):
-        """Stages done plus the share of the current one, for progress_update(0..len(STAGES))."""
-        index = STAGES.index(self.stage) if self.stage in STAGES else 0
-        return index + self.fraction
 
     def _progress(self, fraction, stage):
         self.fraction, self.stage = fraction, stage
+        # Stages done plus the share of the current one, for progress_update(0..len(STAGES)).
+        index = STAGES.index(stage) if stage in STAGES else 0
+        self.progress_value = max(self.progress_value, index + fraction)
         if self.on_progress is not None:
             self.on_progress(self)
         return not self.cancel
 
     def run(self):
         try:
-            self.triangles = lot.triangulate(self.points, progress=self._progress, **self.params)
+            self.triangles, self.summary = lot.triangulate_with_summary(
+                self.points, progress=self._progress, **self.params)
         except Exception as error:  # reported on the main thread; nothing may escape a thread
             self.error = error
 
@@ -190,7 +192,11 @@ class MESH_OT_lot_triangulate(bpy.types.Operator):
             target = obj
         if was_editing and target is obj:
             bpy.ops.object.mode_set(mode="EDIT")
-        self.report({"INFO"}, f"lot: {len(job.triangles)} triangles on {len(job.points)} points")
+        message = f"lot: {len(job.triangles)} triangles on {len(job.points)} points"
+        if job.params.get("denoise"):
+            message += (f" ({job.summary.outliers} outliers and {job.summary.thinned_points} "
+                        "thinned points left out)")
+        self.report({"INFO"}, message)
         return {"FINISHED"}
 
 

@@ -17,8 +17,10 @@ import lot
 HERE = os.path.dirname(os.path.abspath(__file__))
 ICON = os.path.join(HERE, "lot.svg")
 
-# lot's stages in run order; FreeCAD's progress bar counts them in steps of 1%.
-STAGES = ("validate", "grid", "neighbours", "duplicates", "growth", "holes", "finish")
+# lot's stages in run order; FreeCAD's progress bar counts them in steps of 1%. "denoise" runs
+# only with the denoise parameter, and then the first four stages run again on the points it
+# kept; the bar does not go back for them.
+STAGES = ("validate", "grid", "neighbours", "duplicates", "denoise", "growth", "holes", "finish")
 
 
 class _FreeCADProgress:
@@ -54,8 +56,9 @@ def points_of(points_feature):
 def triangulate(points_feature, *, name=None, progress=None, **params):
     """Meshes a Points::Feature with lot and returns the new Mesh::Feature, placed like the
     points, in the same document. ``params`` are lot's parameters (``lot.PARAMETERS``, e.g.
-    ``k=32``); ``progress(fraction, stage)`` replaces FreeCAD's progress bar and may return
-    False to cancel. Raises ``lot.LotError`` (with lot's detail) and adds nothing on failure."""
+    ``k=32``, ``denoise=True``); ``progress(fraction, stage)`` replaces FreeCAD's progress bar
+    and may return False to cancel. Raises ``lot.LotError`` (with lot's detail) and adds
+    nothing on failure."""
     if not points_feature.isDerivedFrom("Points::Feature"):
         raise TypeError(f"{points_feature.Label} is a {points_feature.TypeId}, "
                         "not a Points feature")
@@ -67,8 +70,8 @@ def triangulate(points_feature, *, name=None, progress=None, **params):
         if reporter is not progress:
             reporter.stop()
 
-    # FreeCAD meshes hold only the vertices their facets use; the cloud's duplicates and
-    # unused points stay in the Points feature.
+    # FreeCAD meshes hold only the vertices their facets use; the cloud's duplicates, unused
+    # points and (with denoise) outliers and thinned points stay in the Points feature.
     used = sorted({i for triangle in triangles for i in triangle})
     renumber = {old: new for new, old in enumerate(used)}
     vertices = [FreeCAD.Vector(*points[i]) for i in used]  # Vectors: Mesh.Mesh needs them
@@ -80,6 +83,9 @@ def triangulate(points_feature, *, name=None, progress=None, **params):
     feature.Label2 = (f"lot {lot.version()}: {summary.triangles} triangles, "
                       f"{summary.boundary_loops} boundary loops, "
                       f"{summary.unused_points} unused points")
+    if params.get("denoise"):
+        feature.Label2 += (f", {summary.outliers} outliers, "
+                           f"{summary.thinned_points} thinned points")
     feature.Mesh = Mesh.Mesh((vertices, facets))
     feature.Placement = points_feature.Placement
     return feature

@@ -285,8 +285,9 @@ int run_mlx(const std::string &path) {
     expect_bool("reseed", d.reseed != 0);
     expect_int("threads", d.threads);
     expect_int("max_points", static_cast<double>(d.max_points));
+    expect_bool("denoise", d.denoise != 0);
     expect_bool("new_layer", false);
-    check(params.size() == 10, "the script has the filter's 10 parameters, found " + std::to_string(params.size()));
+    check(params.size() == 11, "the script has the filter's 11 parameters, found " + std::to_string(params.size()));
     std::printf("mlx: %s: %zu parameters\n", path.c_str(), params.size());
     return 0;
 }

@@ -325,8 +325,12 @@ impl<'a> Builder<'a> {
     /// such a triangle need not intersect anything (it can lie under the fan, as a chord of a
     /// curved surface), so the intersection test alone does not catch it.
     fn corners_fit_sectors(&self, t: &[u32; 3]) -> bool {
+        // cos 60°: the paper's smooth fold limit.
+        const CREASE_AXIS_COS: f32 = 0.5;
         // In pseudo-angle units: 1e-4 to 2e-4 radians.
         const SLACK: f32 = 1e-4;
+        let [a, b, c] = t.map(|v| self.pos[v as usize]);
+        let corner_normal = (b - a).cross(c - a).normalize_or_zero();
         for i in 0..3 {
             let p = t[i];
             if !self.mesh.on_front(p) {
@@ -335,10 +339,20 @@ impl<'a> Builder<'a> {
             let (q, r) = (t[(i + 1) % 3], t[(i + 2) % 3]);
             let m = &self.mesh;
             let (next, prev) = (m.next[p as usize], m.prev[p as usize]);
-            let axis = self.vertex_normal(p);
-            if axis == Vec3::ZERO {
+            let fan = self.vertex_normal(p);
+            if fan == Vec3::ZERO {
                 return false;
             }
+            // Across a sharp crease the new triangle stands on edge to the fan, and around the
+            // fan's normal its edges project onto the front edges (at 90°: exactly). There the
+            // sector is measured around the bisector of the two normals instead; on smooth
+            // surfaces (folds under 60°) the fan's normal is the better axis and stays.
+            let fan = fan.normalize_or_zero();
+            let axis = if fan.dot(corner_normal) < CREASE_AXIS_COS {
+                (fan + corner_normal).normalize_or(fan)
+            } else {
+                fan
+            };
             let at = self.pos[p as usize];
             let dir = |x: u32| self.pos[x as usize] - at;
             let start = dir(next);

@@ -110,21 +110,35 @@ fn orient(b: &Builder, t: [u32; 3]) -> [u32; 3] {
         .iter()
         .flat_map(|&v| b.nbrs.of(v).iter().copied())
         .find(|&w| b.mesh.in_mesh(w));
-    let reference = match meshed.and_then(|w| b.mesh.triangles_at(w).next()) {
-        Some(tri) if tri != NONE => b.mesh.normals[tri as usize],
+    let agreement = match meshed.and_then(|w| b.mesh.triangles_at(w).next()) {
+        Some(tri) if tri != NONE => {
+            let reference = b.mesh.normals[tri as usize];
+            let centre = b.mesh.tris[tri as usize]
+                .iter()
+                .fold(Vec3::ZERO, |s, &v| s + b.pos[v as usize])
+                / 3.0;
+            let towards = ((p[0] + p[1] + p[2]) / 3.0 - centre).normalize_or_zero();
+            // Compare the normals with their components along the step from the meshed
+            // triangle to the seed removed: across a fold (a 90° crease between two faces, where
+            // the normals are perpendicular) what stays is the part both share — on a convex
+            // crease both lean away from the step's direction, on a concave one both towards
+            // it — so the seed agrees with its neighbour however sharp the crease. On a smooth
+            // surface the step is tangent and this is the plain dot product.
+            n.dot(reference) - n.dot(towards) * reference.dot(towards)
+        }
         _ => {
             let row = b.nbrs.of(t[0]);
             let centroid = row.iter().fold(Vec3::ZERO, |s, &j| s + b.pos[j as usize])
                 / row.len().max(1) as f32;
             let out = p[0] - centroid;
-            if out.length_squared() > 0.0 {
+            n.dot(if out.length_squared() > 0.0 {
                 out
             } else {
                 Vec3::X
-            }
+            })
         }
     };
-    if n.dot(reference) < 0.0 {
+    if agreement < 0.0 {
         [t[0], t[2], t[1]]
     } else {
         t

@@ -9,9 +9,11 @@
 //! mapped back to the noisy originals, is no longer guaranteed free of intersections. So this step
 //! does not move points; it chooses them:
 //!
-//! 1. A plane is fitted to each point's k nearest neighbours (principal component analysis). Its
-//!    thickness σ (the RMS distance of the neighbourhood to the plane) measures noise plus layer
-//!    separation; the point's own distance to the plane is its residual.
+//! 1. Each point's k nearest neighbours get a tangent plane (principal component analysis) and
+//!    over it a least-squares height quadric, so curvature is fitted, not taken for noise. The
+//!    RMS height of the neighbourhood over the quadric, σ, measures noise plus the separation
+//!    of overlapping layers (which no single smooth sheet fits); the point's own height over it
+//!    is its residual.
 //! 2. Outliers — a residual above [`OUTLIER_SIGMAS`] × the neighbourhood's typical σ (and above
 //!    a fraction of the spacing, so that exact planes do not flag rounding), or a k-NN radius
 //!    [`ISOLATION_RATIO`] × its neighbours' — are left out of the mesh.
@@ -56,12 +58,12 @@ pub(crate) enum Verdict {
     Covered(u32),
 }
 
-/// The local plane fit of one point's neighbourhood.
+/// The local surface fit of one point's neighbourhood.
 #[derive(Debug, Clone, Copy)]
 struct Fit {
-    /// RMS distance of the neighbourhood (the point included) to its plane.
+    /// RMS height of the neighbourhood (the point included) over its quadric.
     sigma: f32,
-    /// The point's own distance to the plane.
+    /// The point's own height over the quadric.
     residual: f32,
     /// The k-NN radius.
     radius: f32,
@@ -124,7 +126,8 @@ pub(crate) fn select(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool]) -> Vec<Ver
     verdict
 }
 
-/// Fits a plane to point `i` and its alive neighbours, in f64 about their centroid.
+/// Fits a tangent plane and a height quadric to point `i` and its alive neighbours, in f64
+/// about their centroid.
 fn fit(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Fit {
     let row = nbrs.of(i);
     let p = pos[i as usize];
@@ -158,12 +161,100 @@ fn fit(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Fit {
             *v /= count;
         }
     }
-    let (lambda, normal) = smallest_eigenpair(cov);
+    let (_, normal) = smallest_eigenpair(cov);
+    // Heights over the tangent plane, in units of the neighbourhood's radius (conditioning).
+    let (t1, t2) = normal.any_orthonormal_pair();
+    let scale = members()
+        .map(|d| (d - centroid).length())
+        .fold(0.0f64, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let local = |d: DVec3| {
+        let d = (d - centroid) / scale;
+        (d.dot(t1), d.dot(t2), d.dot(normal))
+    };
+    let own = local(DVec3::ZERO);
+    let Some(quadric) = fit_quadric(members().map(local), count as usize) else {
+        let residual = own.2.abs() * scale;
+        return Fit {
+            sigma: (plane_rms(members().map(local)) * scale) as f32,
+            residual: residual as f32,
+            radius,
+        };
+    };
+    let height = |(u, v, w): (f64, f64, f64)| w - quadric_at(&quadric, u, v);
+    let squares: f64 = members().map(|d| height(local(d)).powi(2)).sum();
+    // The quadric spends six of the neighbourhood's degrees of freedom.
+    let sigma = (squares / (count - QUADRIC_TERMS as f64).max(1.0)).sqrt() * scale;
     Fit {
-        sigma: lambda.max(0.0).sqrt() as f32,
-        residual: normal.dot(-centroid).abs() as f32,
+        sigma: sigma as f32,
+        residual: (height(own).abs() * scale) as f32,
         radius,
     }
+}
+
+/// Terms of the height quadric: u², uv, v², u, v, 1.
+const QUADRIC_TERMS: usize = 6;
+
+fn quadric_terms(u: f64, v: f64) -> [f64; QUADRIC_TERMS] {
+    [u * u, u * v, v * v, u, v, 1.0]
+}
+
+fn quadric_at(c: &[f64; QUADRIC_TERMS], u: f64, v: f64) -> f64 {
+    quadric_terms(u, v).iter().zip(c).map(|(t, c)| t * c).sum()
+}
+
+fn plane_rms(points: impl Iterator<Item = (f64, f64, f64)>) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (_, _, w) in points {
+        sum += w * w;
+        n += 1;
+    }
+    (sum / n.max(1) as f64).sqrt()
+}
+
+/// The least-squares height quadric w(u, v) of `points` (the normal equations, solved by
+/// Gaussian elimination with partial pivoting), or None when the points cannot determine it
+/// (fewer than twice its terms, or degenerate in the tangent plane, such as a line).
+fn fit_quadric(
+    points: impl Iterator<Item = (f64, f64, f64)>,
+    count: usize,
+) -> Option<[f64; QUADRIC_TERMS]> {
+    if count < 2 * QUADRIC_TERMS {
+        return None;
+    }
+    let mut m = [[0f64; QUADRIC_TERMS + 1]; QUADRIC_TERMS];
+    for (u, v, w) in points {
+        let phi = quadric_terms(u, v);
+        for r in 0..QUADRIC_TERMS {
+            for c in 0..QUADRIC_TERMS {
+                m[r][c] += phi[r] * phi[c];
+            }
+            m[r][QUADRIC_TERMS] += phi[r] * w;
+        }
+    }
+    let tiny = 1e-12 * m[QUADRIC_TERMS - 1][QUADRIC_TERMS - 1];
+    for col in 0..QUADRIC_TERMS {
+        let pivot =
+            (col..QUADRIC_TERMS).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))?;
+        if m[pivot][col].abs() <= tiny {
+            return None;
+        }
+        m.swap(col, pivot);
+        let (done, rest) = m.split_at_mut(col + 1);
+        let pivot_row = &done[col];
+        for row in rest {
+            let f = row[col] / pivot_row[col];
+            for (x, p) in row[col..].iter_mut().zip(&pivot_row[col..]) {
+                *x -= f * p;
+            }
+        }
+    }
+    let mut x = [0f64; QUADRIC_TERMS];
+    for r in (0..QUADRIC_TERMS).rev() {
+        let tail: f64 = (r + 1..QUADRIC_TERMS).map(|c| m[r][c] * x[c]).sum();
+        x[r] = (m[r][QUADRIC_TERMS] - tail) / m[r][r];
+    }
+    Some(x)
 }
 
 /// The smallest eigenvalue of a symmetric 3×3 matrix and a unit eigenvector for it: the
@@ -231,6 +322,27 @@ mod tests {
         let (lambda, v) = smallest_eigenpair(a);
         assert!((lambda - 0.01).abs() < 1e-12, "lambda {lambda}");
         assert!(v.dot(n).abs() > 1.0 - 1e-12, "vector {v}");
+    }
+
+    #[test]
+    fn the_quadric_fit_recovers_a_paraboloid() {
+        let points: Vec<(f64, f64, f64)> = (0..25)
+            .map(|i| {
+                let (u, v) = ((i % 5) as f64 / 4.0 - 0.5, (i / 5) as f64 / 4.0 - 0.5);
+                (
+                    u,
+                    v,
+                    0.5 * u * u - 0.3 * u * v + 0.2 * v * v + 0.1 * u + 0.01,
+                )
+            })
+            .collect();
+        let c = fit_quadric(points.iter().copied(), points.len()).unwrap();
+        for (got, want) in c.iter().zip([0.5, -0.3, 0.2, 0.1, 0.0, 0.01]) {
+            assert!((got - want).abs() < 1e-9, "{c:?}");
+        }
+        // Collinear in the tangent plane: not enough to determine a quadric.
+        let line = (0..25).map(|i| (i as f64 / 24.0, 0.0, 0.0));
+        assert!(fit_quadric(line, 25).is_none());
     }
 
     #[test]

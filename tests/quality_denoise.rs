@@ -183,3 +183,21 @@ fn the_raw_bunny_scans_denoised_are_one_clean_layer() {
 fn count(mesh: &lot::Triangulation, f: impl Fn(&PointStatus) -> bool) -> usize {
     mesh.point_status.iter().filter(|s| f(s)).count()
 }
+
+#[test]
+fn a_clean_curved_cloud_loses_few_points() {
+    // The kitten (a clean 5210-point scan with ears and a tail): the noise estimate fits a
+    // quadric, so curvature alone does not read as noise (a plane fit thinned a third of it).
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/kitten.ply");
+    let points = common::read_xyz(&path);
+    let mesh = lot::triangulate(&points, &denoising()).unwrap();
+    assert_clean(&points, &mesh);
+    let s = &mesh.summary;
+    let lost = s.outliers + s.thinned_points;
+    assert!(
+        lost * 10 < s.points,
+        "{lost} of {} points left out",
+        s.points
+    );
+    assert_eq!(s.components, 1, "{s:?}");
+}

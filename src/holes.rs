@@ -376,7 +376,14 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
         stack.push((i, k));
         stack.push((k, j));
     }
-    if b.patch_is_valid(&patch, hole_limits()) {
+    // Well-shaped throughout, the triangulation may fold against the mesh around it as far as
+    // the crease pass lets the growth (the flat cap of a tube, at 90° to its sides), as a
+    // 3-edge loop may (see `close_loop`).
+    let mut limits = hole_limits();
+    if best[0][n - 1] >= CREASE_MIN_ANGLE_DEG.to_radians() {
+        limits.cos_fold = limits.cos_fold.min(CREASE_FOLD_DEG.to_radians().cos());
+    }
+    if b.patch_is_valid(&patch, limits) {
         b.add_patch(&patch);
         true
     } else {
@@ -512,10 +519,11 @@ mod tests {
         let rules = Rules::from_params(&crate::Params::default());
         let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
         // Outward faces (0, 3, 1), (0, 2, 3), (1, 3, 2); (0, 1, 2) is the hole.
-        b.insert_grown(&[[0, 3, 1], [0, 2, 3], [1, 3, 2]]);
-        assert_eq!(front_loops(&b), vec![vec![0, 1, 2]]);
         let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
         let mut rep = Reporter::new(&mut cb);
+        b.insert_grown(&[[0, 3, 1], [0, 2, 3], [1, 3, 2]], &mut rep, 0.0)
+            .unwrap();
+        assert_eq!(front_loops(&b), vec![vec![0, 1, 2]]);
         assert_eq!(close_holes(&mut b, 24, &mut rep).unwrap(), 1);
         assert!(front_loops(&b).is_empty());
         let mut tris = b.mesh.live_triangles();

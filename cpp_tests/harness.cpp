@@ -387,7 +387,7 @@ int run_cancel() {
 }
 
 int run_progress() {
-    const std::set<std::string> known = {"validate", "grid", "neighbours", "duplicates", "growth", "holes", "finish"};
+    const std::set<std::string> known = {"validate", "grid", "neighbours", "duplicates", "denoise", "growth", "holes", "finish"};
     Points p = noisy_patch(250000, 3);
     double best_gap = std::numeric_limits<double>::infinity();
     for (int attempt = 0; attempt < 3 && best_gap > 100.0; ++attempt) {

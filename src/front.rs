@@ -503,14 +503,22 @@ impl<'a> Builder<'a> {
     }
 
     /// Takes in triangles grown elsewhere (the tiles') and queues their front.
-    pub(crate) fn insert_grown(&mut self, tris: &[[u32; 3]]) {
-        self.mesh.insert_grown(tris, self.pos);
+    pub(crate) fn insert_grown(
+        &mut self,
+        tris: &[[u32; 3]],
+        rep: &mut dyn Ticker,
+        fraction: f32,
+    ) -> Result<(), Error> {
+        let mut tick = || rep.tick(Stage::Growth, fraction);
+        self.mesh.insert_grown(tris, self.pos, &mut tick)?;
         self.join_components(tris);
+        tick()?;
         for v in 0..self.pos.len() as u32 {
             if self.mesh.on_front(v) {
                 self.enqueue(v);
             }
         }
+        Ok(())
     }
 
     fn join_components(&mut self, tris: &[[u32; 3]]) {

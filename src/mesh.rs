@@ -244,25 +244,41 @@ impl Mesh {
     /// Adds triangles grown elsewhere on vertices this mesh does not have yet (a tile's), and
     /// puts their boundary on the front. They must form a mesh whose every vertex is manifold,
     /// as a builder's are.
-    pub(crate) fn insert_grown(&mut self, tris: &[[u32; 3]], positions: &[Vec3]) {
+    /// Adds triangles grown elsewhere (the tiles), then links the front along their boundary.
+    /// Works in slices so that a million triangles still let `tick` report progress (and a
+    /// cancel) every few milliseconds.
+    pub(crate) fn insert_grown(
+        &mut self,
+        tris: &[[u32; 3]],
+        positions: &[Vec3],
+        tick: &mut dyn FnMut() -> Result<(), crate::Error>,
+    ) -> Result<(), crate::Error> {
+        const SLICE: usize = 1 << 16;
         let base = self.tris.len();
-        for t in tris {
-            self.push_triangle(*t, positions);
+        for slice in tris.chunks(SLICE) {
+            for t in slice {
+                self.push_triangle(*t, positions);
+            }
+            tick()?;
         }
-        for ti in base..self.tris.len() {
-            let t = self.tris[ti];
-            for i in 0..3 {
-                let (x, y) = (t[i], t[(i + 1) % 3]);
-                let opposite = self
-                    .triangles_at(x)
-                    .any(|s| has_half_edge(&self.tris[s as usize], y, x));
-                if !opposite {
-                    self.next[y as usize] = x;
-                    self.prev[x as usize] = y;
-                    self.front_tri[y as usize] = ti as u32;
+        for start in (base..self.tris.len()).step_by(SLICE) {
+            for ti in start..(start + SLICE).min(self.tris.len()) {
+                let t = self.tris[ti];
+                for i in 0..3 {
+                    let (x, y) = (t[i], t[(i + 1) % 3]);
+                    let opposite = self
+                        .triangles_at(x)
+                        .any(|s| has_half_edge(&self.tris[s as usize], y, x));
+                    if !opposite {
+                        self.next[y as usize] = x;
+                        self.prev[x as usize] = y;
+                        self.front_tri[y as usize] = ti as u32;
+                    }
                 }
             }
+            tick()?;
         }
+        Ok(())
     }
 
     fn push_triangle(&mut self, t: [u32; 3], positions: &[Vec3]) {

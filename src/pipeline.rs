@@ -175,7 +175,7 @@ fn run_stages(
             &mut rep,
         )?;
         seeds += grown.seeds;
-        b.insert_grown(&grown.triangles);
+        b.insert_grown(&grown.triangles, &mut rep, 0.9)?;
         drop(grown);
         rep.tick(Stage::Growth, 0.9)?;
         b.follow_the_front(true);

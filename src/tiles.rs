@@ -112,8 +112,9 @@ pub(crate) fn grow_tiles(
         all.seeds += g.seeds;
     }
     rep.tick(Stage::Growth, 0.9)?;
-    orient_consistently(&mut all.triangles, &all.front, pos, nbrs);
-    rep.tick(Stage::Growth, 0.9)?;
+    orient_consistently(&mut all.triangles, &all.front, pos, nbrs, &mut || {
+        rep.tick(Stage::Growth, 0.9)
+    })?;
     Ok(all)
 }
 
@@ -206,13 +207,15 @@ pub(crate) fn orient_consistently(
     front: &[u32],
     pos: &[Vec3],
     nbrs: &Neighbours,
-) {
+    tick: &mut dyn FnMut() -> Result<(), Error>,
+) -> Result<(), Error> {
     let n = pos.len();
     let mut sets = Parity::new(n);
     for t in tris.iter() {
         sets.union(t[0], t[1], false);
         sets.union(t[1], t[2], false);
     }
+    tick()?;
     let mut normal = vec![Vec3::ZERO; n];
     let mut meshed = vec![false; n];
     for t in tris.iter() {
@@ -230,6 +233,7 @@ pub(crate) fn orient_consistently(
             size[patch[v] as usize] += 1;
         }
     }
+    tick()?;
     let mut votes: std::collections::HashMap<(u32, u32), f64> = Default::default();
     // Two tiles' cores are a seam apart: the votes come from the front vertices and reach two
     // neighbour hops, across the seam's free points.
@@ -256,6 +260,7 @@ pub(crate) fn orient_consistently(
             *votes.entry(key).or_default() += na.dot(nb) as f64;
         }
     }
+    tick()?;
     let mut edges: Vec<((u32, u32), f64)> = votes.into_iter().collect();
     edges.sort_unstable_by(|x, y| y.1.abs().total_cmp(&x.1.abs()).then(x.0.cmp(&y.0)));
     let mut groups = Parity::new(n);
@@ -282,6 +287,7 @@ pub(crate) fn orient_consistently(
             t.swap(1, 2);
         }
     }
+    tick()
 }
 
 /// Union-find whose members carry a parity relative to their root ("flipped or not").

@@ -132,36 +132,20 @@ fn fit(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Fit {
     let row = nbrs.of(i);
     let p = pos[i as usize];
     let radius = row.last().map_or(0.0, |&j| p.distance(pos[j as usize]));
-    let members = || {
-        std::iter::once(i)
-            .chain(row.iter().copied())
-            .filter(|&j| alive[j as usize])
-            .map(|j| (pos[j as usize] - p).as_dvec3())
-    };
-    let count = members().count() as f64;
-    if count < 3.0 {
+    let offsets: Vec<DVec3> = std::iter::once(i)
+        .chain(row.iter().copied())
+        .filter(|&j| alive[j as usize])
+        .map(|j| (pos[j as usize] - p).as_dvec3())
+        .collect();
+    let count = offsets.len() as f64;
+    let Some((centroid, normal)) = tangent_plane(&offsets) else {
         return Fit {
             sigma: 0.0,
             residual: 0.0,
             radius,
         };
-    }
-    let centroid = members().sum::<DVec3>() / count;
-    let mut cov = [[0f64; 3]; 3];
-    for d in members() {
-        let d = d - centroid;
-        for (r, row) in cov.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v += d[r] * d[c];
-            }
-        }
-    }
-    for row in &mut cov {
-        for v in row {
-            *v /= count;
-        }
-    }
-    let (_, normal) = smallest_eigenpair(cov);
+    };
+    let members = || offsets.iter().copied();
     // Heights over the tangent plane, in units of the neighbourhood's radius (conditioning).
     let (t1, t2) = normal.any_orthonormal_pair();
     let scale = members()
@@ -255,6 +239,26 @@ fn fit_quadric(
         x[r] = (m[r][QUADRIC_TERMS] - tail) / m[r][r];
     }
     Some(x)
+}
+
+/// The centroid of `points` and the unit normal of their least-squares plane (the covariance's
+/// eigenvector of least spread), or None for fewer than three points.
+pub(crate) fn tangent_plane(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
+    if points.len() < 3 {
+        return None;
+    }
+    let count = points.len() as f64;
+    let centroid = points.iter().sum::<DVec3>() / count;
+    let mut cov = [[0f64; 3]; 3];
+    for &d in points {
+        let d = d - centroid;
+        for (r, row) in cov.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v += d[r] * d[c] / count;
+            }
+        }
+    }
+    Some((centroid, smallest_eigenpair(cov).1))
 }
 
 /// The smallest eigenvalue of a symmetric 3×3 matrix and a unit eigenvector for it: the

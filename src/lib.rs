@@ -25,6 +25,7 @@ mod geometry;
 mod grid;
 mod holes;
 mod knn;
+mod layers;
 mod mesh;
 mod params;
 mod pipeline;

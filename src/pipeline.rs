@@ -113,7 +113,7 @@ fn run_stages(
     clock.lap(Stage::Grid);
 
     rep.force(Stage::Neighbours, 0.0)?;
-    let nbrs = knn::compute(&pos, &grid, params.k, workers, &mut rep)?;
+    let mut nbrs = knn::compute(&pos, &grid, params.k, workers, &mut rep)?;
     let tiles = grid.tiles(tiles::TILE_POINTS);
     drop(grid);
     clock.lap(Stage::Neighbours);
@@ -148,6 +148,10 @@ fn run_stages(
         };
         return mesh_denoised(source, params, workers, progress, before);
     }
+
+    // Two sheets closer than the spacing share neighbourhoods: split them so that no edge
+    // joins them (after denoising, which reads the layers of overlapping scans as noise).
+    workers.run(|| crate::layers::split_layers(&pos, &mut nbrs, &alive));
 
     rep.force(Stage::Growth, 0.0)?;
     let rules = Rules::from_params(params);

@@ -200,7 +200,6 @@ fn two_sheets(gap: f32) {
 }
 
 #[test]
-#[ignore = "known bug, issue 7 item 4: sheets closer than the spacing are stitched"]
 fn two_parallel_sheets_closer_than_the_spacing_are_not_stitched() {
     for gap in [0.5f32, 0.3, 0.1] {
         two_sheets(gap);
@@ -383,7 +382,6 @@ fn k_larger_than_n() {
 }
 
 #[test]
-#[ignore = "known bug, issue 7 item 3: a 1:1000 density jump leaves intersecting pairs"]
 fn density_varying_one_to_a_thousand() {
     // A plane: a 40 × 40 grid of spacing 1 around a 4 × 4 square sampled 1000 times denser
     // (spacing 1/√1000 ≈ 0.032, 16 000 points). Both regions must be meshed, in bounded time.

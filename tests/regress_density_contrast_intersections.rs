@@ -1,14 +1,15 @@
 //! Regression (issue 4, catalogue): a plane whose 4 × 4 centre is sampled 1000 times denser (per
 //! area) than the 20 × 20 grid around it. The mesh is manifold and oriented, but lot 0.1.0 makes
 //! 23 pairs of intersecting triangles (397 with a 40 × 40 surround) — on a plane, where the
-//! intersection guard should see every neighbour. Ratios 1:10 and 1:100 give none.
+//! intersection guard should see every neighbour. Ratios 1:10 and 1:100 give none. It passes
+//! since an earlier session's work on the intersection guard (found when the ignored tests were
+//! re-run; the `ignore` had stayed).
 //! The full case is `catalogue_degenerate::density_varying_one_to_a_thousand`.
 
 mod common;
 use common::*;
 
 #[test]
-#[ignore = "known bug, issue 7 item 3: a 1:1000 density jump leaves intersecting pairs"]
 fn a_thousandfold_denser_patch_in_a_plane_gives_no_intersections() {
     let mut rng = Rng(17);
     let mut pts = Vec::new();

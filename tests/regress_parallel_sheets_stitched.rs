@@ -1,13 +1,13 @@
 //! Regression (issue 4, catalogue): two parallel 4 × 4 jittered grids of spacing 1, 0.5 apart
-//! (closer than the spacing), must be meshed as two sheets; lot 0.1.0 stitches them: 19 of its 25
-//! triangles have vertices on both sheets (30 × 30 grids: 1359 bridging triangles).
+//! (closer than the spacing), must be meshed as two sheets; lot 0.1.0 stitched them: 19 of its 25
+//! triangles had vertices on both sheets (30 × 30 grids: 1359 bridging triangles). Fixed by
+//! splitting two-layer neighbourhoods (`src/layers.rs`).
 //! The full case is `catalogue_degenerate::two_parallel_sheets_closer_than_the_spacing_are_not_stitched`.
 
 mod common;
 use common::*;
 
 #[test]
-#[ignore = "known bug, issue 7 item 4: sheets closer than the spacing are stitched"]
 fn parallel_sheets_half_a_spacing_apart_are_not_stitched() {
     for gap in [0.5f32, 0.3, 0.1] {
         let mut rng = Rng(5);

@@ -1,0 +1,264 @@
+//! Neighbourhoods that span two layers — the two sides of a thin part, two sheets closer than
+//! the spacing — are split, so that no edge, hence no triangle, joins the layers.
+//!
+//! Where two sheets are closer than the point spacing, a point's k nearest neighbours come from
+//! both, and a triangle with two corners on one sheet and one on the other tilts only by
+//! atan(gap / spacing): every rule of the growth lets it through, and the sheets get stitched.
+//! But such a neighbourhood has a signature a single surface lacks: over its fitted plane, the
+//! heights of its points fall into two groups separated by a clear gap, each group thin. A noisy
+//! single surface gives heights spread without a gap; a crease gives heights that vary
+//! continuously along the fold. When the gap between the two groups is more than
+//! [`GAP_OVER_SPREAD`] times the thicker group's spread (and not rounding: more than
+//! [`MIN_GAP`] of the neighbourhood's radius), the point's neighbours in the other group are
+//! dropped from its row, and it from theirs. Every edge of the mesh joins a point to one of its
+//! neighbours (see `front`), so none crosses the split.
+
+use crate::denoise::tangent_plane;
+use crate::knn::{NONE, Neighbours};
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// How much wider the gap between two height groups must be than the thicker group.
+pub(crate) const GAP_OVER_SPREAD: f32 = 3.0;
+/// The gap must also exceed this fraction of the neighbourhood's radius: two exactly planar
+/// rows of points differ in height only by rounding, whose "gaps" mean nothing.
+pub(crate) const MIN_GAP: f32 = 0.02;
+/// The two groups' own planes must be this parallel (cos 20°): the two faces of a crease are
+/// two groups too, but they meet at an angle.
+pub(crate) const PARALLEL_COS: f64 = 0.94;
+/// Over the first plane, a gap below this share of the height range dismisses the
+/// neighbourhood at once (a split needs the gap to be 3/5 of the range over the layers' plane).
+const PREFILTER_GAP: f64 = 0.25;
+/// Each group must hold at least this many points: a lone point off the surface is noise or
+/// an outlier, not a layer.
+pub(crate) const MIN_LAYER: usize = 4;
+
+/// Drops, from every neighbour row, the neighbours that lie on another layer than the point
+/// (both ways). Returns how many (point, neighbour) pairs were split.
+pub(crate) fn split_layers(pos: &[Vec3], nbrs: &mut Neighbours, alive: &[bool]) -> usize {
+    let n = pos.len();
+    let rows: &Neighbours = nbrs;
+    let mut pairs: Vec<(u32, u32)> = (0..n as u32)
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let other = if alive[i as usize] {
+                other_layer(pos, rows, alive, i)
+            } else {
+                Vec::new()
+            };
+            other.into_iter().flat_map(move |j| [(i, j), (j, i)])
+        })
+        .collect();
+    if pairs.is_empty() {
+        return 0;
+    }
+    pairs.par_sort_unstable();
+    pairs.dedup();
+    let k = nbrs.k;
+    nbrs.ids.par_chunks_mut(k).enumerate().for_each(|(i, row)| {
+        let i = i as u32;
+        let from = pairs.partition_point(|&(a, _)| a < i);
+        let to = pairs.partition_point(|&(a, _)| a <= i);
+        let split = &pairs[from..to];
+        if split.is_empty() {
+            return;
+        }
+        let mut kept = 0;
+        for s in 0..row.len() {
+            let j = row[s];
+            if j == NONE {
+                break;
+            }
+            if split.binary_search(&(i, j)).is_err() {
+                row[kept] = j;
+                kept += 1;
+            }
+        }
+        row[kept..].fill(NONE);
+    });
+    pairs.len()
+}
+
+/// Members of a neighbourhood: the point and its k ≤ 128 neighbours.
+const MAX_MEMBERS: usize = 129;
+
+/// The neighbours of `i` on the other layer of a two-layer neighbourhood (empty for one layer).
+fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Vec<u32> {
+    // On the stack: this runs for every point and nearly always ends at the first look.
+    let mut members = [0u32; MAX_MEMBERS];
+    let mut offsets = [glam::DVec3::ZERO; MAX_MEMBERS];
+    let p = pos[i as usize];
+    let mut m = 0;
+    for j in std::iter::once(i).chain(nbrs.of(i).iter().copied()) {
+        if alive[j as usize] && m < MAX_MEMBERS {
+            members[m] = j;
+            offsets[m] = (pos[j as usize] - p).as_dvec3();
+            m += 1;
+        }
+    }
+    if m < 2 * MIN_LAYER {
+        return Vec::new();
+    }
+    let (members, offsets) = (&members[..m], &offsets[..m]);
+    let Some((_, first)) = tangent_plane(offsets) else {
+        return Vec::new();
+    };
+    if !gap_stands_out(offsets, first) {
+        return Vec::new();
+    }
+    let radius = offsets.iter().map(|d| d.length()).fold(0.0, f64::max);
+    // Heights over the plane, split at their widest gap. The plane of the whole neighbourhood
+    // tilts when the two layers' points are unevenly spread (at a sheet's corner), which smears
+    // the heights; so the split is redone over the mean plane of the two groups, which is the
+    // layers' own when they are parallel.
+    let mut normal = first;
+    let mut split = None;
+    for _ in 0..3 {
+        let (heights, at) = widest_gap(offsets, members, normal);
+        let group = |r: std::ops::Range<usize>| -> Vec<glam::DVec3> {
+            heights[r].iter().map(|&(_, s)| offsets[s]).collect()
+        };
+        let m = heights.len();
+        let (Some((_, low)), Some((_, high))) = (
+            tangent_plane(&group(0..at + 1)),
+            tangent_plane(&group(at + 1..m)),
+        ) else {
+            return Vec::new();
+        };
+        // Layers are parallel; the two faces of a crease are not.
+        if low.dot(high).abs() < PARALLEL_COS {
+            return Vec::new();
+        }
+        let high = if low.dot(high) < 0.0 { -high } else { high };
+        normal = (low + high).normalize_or(normal);
+        split = Some((heights, at));
+    }
+    let Some((heights, at)) = split else {
+        return Vec::new();
+    };
+    let m = heights.len();
+    let gap = heights[at + 1].0 - heights[at].0;
+    let spread = (heights[at].0 - heights[0].0).max(heights[m - 1].0 - heights[at + 1].0);
+    if gap <= GAP_OVER_SPREAD as f64 * spread || gap <= MIN_GAP as f64 * radius {
+        return Vec::new();
+    }
+    // Member 0 is the point itself.
+    let own_low = heights[..=at].iter().any(|&(_, s)| s == 0);
+    let other = if own_low {
+        &heights[at + 1..]
+    } else {
+        &heights[..=at]
+    };
+    other.iter().map(|&(_, s)| members[s]).collect()
+}
+
+/// The first look: whether, over the neighbourhood's own plane, the widest gap between
+/// consecutive heights (with `MIN_LAYER` members on each side) is more than `PREFILTER_GAP` of
+/// the height range. One surface, noisy or curved, spreads its heights without such a gap;
+/// two layers keep one even over a plane tilted towards them.
+fn gap_stands_out(offsets: &[glam::DVec3], normal: glam::DVec3) -> bool {
+    let mut h = [0f64; MAX_MEMBERS];
+    let m = offsets.len();
+    for (x, d) in h.iter_mut().zip(offsets) {
+        *x = d.dot(normal);
+    }
+    let h = &mut h[..m];
+    h.sort_unstable_by(f64::total_cmp);
+    let widest = (MIN_LAYER - 1..m - MIN_LAYER)
+        .map(|g| h[g + 1] - h[g])
+        .fold(0.0, f64::max);
+    widest > PREFILTER_GAP * (h[m - 1] - h[0])
+}
+
+/// The members' heights along `normal`, sorted (with each member's index in `offsets`), and
+/// the index after which the widest gap between consecutive heights opens, leaving at least
+/// `MIN_LAYER` members on each side.
+fn widest_gap(
+    offsets: &[glam::DVec3],
+    members: &[u32],
+    normal: glam::DVec3,
+) -> (Vec<(f64, usize)>, usize) {
+    let mut heights: Vec<(f64, usize)> = offsets
+        .iter()
+        .enumerate()
+        .map(|(s, d)| (d.dot(normal), s))
+        .collect();
+    heights.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(members[a.1].cmp(&members[b.1])));
+    let m = heights.len();
+    let (mut best, mut at) = (f64::NEG_INFINITY, MIN_LAYER - 1);
+    for g in MIN_LAYER - 1..m - MIN_LAYER {
+        let jump = heights[g + 1].0 - heights[g].0;
+        if jump > best {
+            (best, at) = (jump, g);
+        }
+    }
+    (heights, at)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows(pos: &[Vec3], k: usize) -> Neighbours {
+        // Brute force: the k nearest others of every point.
+        let mut ids = Vec::new();
+        for (i, p) in pos.iter().enumerate() {
+            let mut d: Vec<(f32, u32)> = pos
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(j, q)| (p.distance_squared(*q), j as u32))
+                .collect();
+            d.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            ids.extend(d.iter().take(k).map(|x| x.1));
+        }
+        Neighbours { k, ids }
+    }
+
+    fn grid(z: f32, shift: f32) -> Vec<Vec3> {
+        (0..100)
+            .map(|i| Vec3::new((i % 10) as f32 + shift, (i / 10) as f32 + shift, z))
+            .collect()
+    }
+
+    #[test]
+    fn two_close_sheets_are_split_and_one_sheet_is_not() {
+        let mut pos = grid(0.0, 0.0);
+        pos.extend(grid(0.3, 0.5));
+        let mut nbrs = rows(&pos, 12);
+        let alive = vec![true; pos.len()];
+        assert!(split_layers(&pos, &mut nbrs, &alive) > 0);
+        // Away from the sheets' border (at a corner the neighbourhood is so lopsided that the
+        // first look may miss the layers; the catalogue's 30 × 30 sheets check that no
+        // triangle joins them even there).
+        let inner = |i: u32| (2..8).contains(&(i % 100 % 10)) && (2..8).contains(&(i % 100 / 10));
+        for i in (0..pos.len() as u32).filter(|&i| inner(i)) {
+            let low = i < 100;
+            assert!(
+                nbrs.of(i).iter().all(|&j| (j < 100) == low),
+                "point {i} keeps a neighbour on the other sheet: {:?}",
+                nbrs.of(i)
+            );
+        }
+        let single = grid(0.0, 0.0);
+        let mut nbrs = rows(&single, 12);
+        assert_eq!(split_layers(&single, &mut nbrs, &[true; 100]), 0);
+    }
+
+    #[test]
+    fn a_right_angle_crease_is_not_split() {
+        // Two half-planes meeting at 90° along the y axis.
+        let mut pos = Vec::new();
+        for i in 0..8 {
+            for j in 0..10 {
+                pos.push(Vec3::new(i as f32, j as f32, 0.0));
+                if i > 0 {
+                    pos.push(Vec3::new(0.0, j as f32, i as f32));
+                }
+            }
+        }
+        let mut nbrs = rows(&pos, 16);
+        let alive = vec![true; pos.len()];
+        assert_eq!(split_layers(&pos, &mut nbrs, &alive), 0);
+    }
+}

@@ -317,6 +317,16 @@ fn mesh_denoised(
             }
         }
     });
+    // A kept point the inner run merged as a near duplicate (the kept points are sparser, so
+    // their tolerance is wider) hands its thinned points on to its representative.
+    let mut status = status;
+    for i in 0..n {
+        if let PointStatus::Thinned(j) = status[i] {
+            if let PointStatus::Duplicate(r) = status[j as usize] {
+                status[i] = PointStatus::Thinned(r);
+            }
+        }
+    }
     let triangles: Vec<[u32; 3]> = inner
         .triangles
         .iter()

@@ -66,6 +66,7 @@ fn params(p: &[u8; 12]) -> Params {
         reseed: p[6] & 1 == 0,
         threads: 1 + (p[6] >> 1 & 1) as usize,
         max_points: if p[6] & 0x1c == 0 { p[7] as usize } else { 0 },
+        denoise: p[6] & 0x20 != 0,
     }
 }
 
@@ -123,6 +124,22 @@ fn check(points: usize, params: &Params, result: Result<Triangulation, Error>) {
                 !matches!(mesh.point_status[j], PointStatus::Duplicate(_)),
                 "point {i} is a duplicate of {j}, itself a duplicate"
             );
+        }
+        if let PointStatus::Thinned(j) = *s {
+            let j = j as usize;
+            assert!(params.denoise, "point {i} thinned without denoising");
+            assert!(j < points && j != i, "point {i} thinned for {j}");
+            assert!(
+                matches!(
+                    mesh.point_status[j],
+                    PointStatus::Used | PointStatus::Unused
+                ),
+                "point {i} thinned for {j}, which is {:?}",
+                mesh.point_status[j]
+            );
+        }
+        if *s == PointStatus::Outlier {
+            assert!(params.denoise, "point {i} an outlier without denoising");
         }
     }
 }

@@ -13,8 +13,10 @@
 //! dropped from its row, and it from theirs. Every edge of the mesh joins a point to one of its
 //! neighbours (see `front`), so none crosses the split.
 
+use crate::Error;
 use crate::denoise::tangent_plane;
 use crate::knn::{NONE, Neighbours};
+use crate::pipeline::Workers;
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -33,25 +35,49 @@ const PREFILTER_GAP: f64 = 0.25;
 /// an outlier, not a layer.
 pub(crate) const MIN_LAYER: usize = 4;
 
+/// Points looked at between two progress ticks.
+const CHUNK: usize = 1 << 14;
+
 /// Drops, from every neighbour row, the neighbours that lie on another layer than the point
-/// (both ways). Returns how many (point, neighbour) pairs were split.
-pub(crate) fn split_layers(pos: &[Vec3], nbrs: &mut Neighbours, alive: &[bool]) -> usize {
+/// (both ways). Returns how many (point, neighbour) pairs were split. Runs on the caller's
+/// thread, handing each chunk of points to the workers and calling `tick` between chunks.
+pub(crate) fn split_layers(
+    pos: &[Vec3],
+    nbrs: &mut Neighbours,
+    alive: &[bool],
+    workers: &Workers,
+    tick: &mut dyn FnMut() -> Result<(), Error>,
+) -> Result<usize, Error> {
     let n = pos.len();
-    let rows: &Neighbours = nbrs;
-    let mut pairs: Vec<(u32, u32)> = (0..n as u32)
-        .into_par_iter()
-        .flat_map_iter(|i| {
-            let other = if alive[i as usize] {
-                other_layer(pos, rows, alive, i)
-            } else {
-                Vec::new()
-            };
-            other.into_iter().flat_map(move |j| [(i, j), (j, i)])
-        })
-        .collect();
-    if pairs.is_empty() {
-        return 0;
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    for start in (0..n).step_by(CHUNK) {
+        let rows: &Neighbours = nbrs;
+        let end = (start + CHUNK).min(n) as u32;
+        let found: Vec<(u32, u32)> = workers.run(|| {
+            (start as u32..end)
+                .into_par_iter()
+                .flat_map_iter(|i| {
+                    let other = if alive[i as usize] {
+                        other_layer(pos, rows, alive, i)
+                    } else {
+                        Vec::new()
+                    };
+                    other.into_iter().flat_map(move |j| [(i, j), (j, i)])
+                })
+                .collect()
+        });
+        pairs.extend(found);
+        tick()?;
     }
+    if pairs.is_empty() {
+        return Ok(0);
+    }
+    workers.run(|| drop_pairs(nbrs, &mut pairs));
+    Ok(pairs.len())
+}
+
+/// Removes every (i, j) of `pairs` from row i, keeping the rows' order.
+fn drop_pairs(nbrs: &mut Neighbours, pairs: &mut Vec<(u32, u32)>) {
     pairs.par_sort_unstable();
     pairs.dedup();
     let k = nbrs.k;
@@ -76,7 +102,6 @@ pub(crate) fn split_layers(pos: &[Vec3], nbrs: &mut Neighbours, alive: &[bool]) 
         }
         row[kept..].fill(NONE);
     });
-    pairs.len()
 }
 
 /// Members of a neighbourhood: the point and its k ≤ 128 neighbours.
@@ -199,6 +224,11 @@ fn widest_gap(
 mod tests {
     use super::*;
 
+    fn split(pos: &[Vec3], nbrs: &mut Neighbours, alive: &[bool]) -> usize {
+        let workers = Workers::new(1).unwrap();
+        split_layers(pos, nbrs, alive, &workers, &mut || Ok(())).unwrap()
+    }
+
     fn rows(pos: &[Vec3], k: usize) -> Neighbours {
         // Brute force: the k nearest others of every point.
         let mut ids = Vec::new();
@@ -227,7 +257,7 @@ mod tests {
         pos.extend(grid(0.3, 0.5));
         let mut nbrs = rows(&pos, 12);
         let alive = vec![true; pos.len()];
-        assert!(split_layers(&pos, &mut nbrs, &alive) > 0);
+        assert!(split(&pos, &mut nbrs, &alive) > 0);
         // Away from the sheets' border (at a corner the neighbourhood is so lopsided that the
         // first look may miss the layers; the catalogue's 30 × 30 sheets check that no
         // triangle joins them even there).
@@ -242,7 +272,7 @@ mod tests {
         }
         let single = grid(0.0, 0.0);
         let mut nbrs = rows(&single, 12);
-        assert_eq!(split_layers(&single, &mut nbrs, &[true; 100]), 0);
+        assert_eq!(split(&single, &mut nbrs, &[true; 100]), 0);
     }
 
     #[test]
@@ -259,6 +289,6 @@ mod tests {
         }
         let mut nbrs = rows(&pos, 16);
         let alive = vec![true; pos.len()];
-        assert_eq!(split_layers(&pos, &mut nbrs, &alive), 0);
+        assert_eq!(split(&pos, &mut nbrs, &alive), 0);
     }
 }

@@ -149,11 +149,12 @@ fn run_stages(
         return mesh_denoised(source, params, workers, progress, before);
     }
 
+    rep.force(Stage::Growth, 0.0)?;
     // Two sheets closer than the spacing share neighbourhoods: split them so that no edge
     // joins them (after denoising, which reads the layers of overlapping scans as noise).
-    workers.run(|| crate::layers::split_layers(&pos, &mut nbrs, &alive));
-
-    rep.force(Stage::Growth, 0.0)?;
+    crate::layers::split_layers(&pos, &mut nbrs, &alive, workers, &mut || {
+        rep.tick(Stage::Growth, 0.0)
+    })?;
     let rules = Rules::from_params(params);
     // The intersection guard decides on the caller's own coordinates (see `Builder::exact`).
     let exact: Vec<glam::DVec3> = caller

@@ -29,6 +29,7 @@
 //! are thinned too: denoising is meant for raw scans and is off by default.
 
 use crate::knn::Neighbours;
+use crate::surface_fit::{QUADRIC_TERMS, fit_quadric, quadric_at, tangent_plane};
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
@@ -176,17 +177,6 @@ fn fit(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Fit {
     }
 }
 
-/// Terms of the height quadric: u², uv, v², u, v, 1.
-const QUADRIC_TERMS: usize = 6;
-
-fn quadric_terms(u: f64, v: f64) -> [f64; QUADRIC_TERMS] {
-    [u * u, u * v, v * v, u, v, 1.0]
-}
-
-fn quadric_at(c: &[f64; QUADRIC_TERMS], u: f64, v: f64) -> f64 {
-    quadric_terms(u, v).iter().zip(c).map(|(t, c)| t * c).sum()
-}
-
 fn plane_rms(points: impl Iterator<Item = (f64, f64, f64)>) -> f64 {
     let (mut sum, mut n) = (0.0, 0usize);
     for (_, _, w) in points {
@@ -196,163 +186,10 @@ fn plane_rms(points: impl Iterator<Item = (f64, f64, f64)>) -> f64 {
     (sum / n.max(1) as f64).sqrt()
 }
 
-/// The least-squares height quadric w(u, v) of `points` (the normal equations, solved by
-/// Gaussian elimination with partial pivoting), or None when the points cannot determine it
-/// (fewer than twice its terms, or degenerate in the tangent plane, such as a line).
-fn fit_quadric(
-    points: impl Iterator<Item = (f64, f64, f64)>,
-    count: usize,
-) -> Option<[f64; QUADRIC_TERMS]> {
-    if count < 2 * QUADRIC_TERMS {
-        return None;
-    }
-    let mut m = [[0f64; QUADRIC_TERMS + 1]; QUADRIC_TERMS];
-    for (u, v, w) in points {
-        let phi = quadric_terms(u, v);
-        for r in 0..QUADRIC_TERMS {
-            for c in 0..QUADRIC_TERMS {
-                m[r][c] += phi[r] * phi[c];
-            }
-            m[r][QUADRIC_TERMS] += phi[r] * w;
-        }
-    }
-    let tiny = 1e-12 * m[QUADRIC_TERMS - 1][QUADRIC_TERMS - 1];
-    for col in 0..QUADRIC_TERMS {
-        let pivot =
-            (col..QUADRIC_TERMS).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))?;
-        if m[pivot][col].abs() <= tiny {
-            return None;
-        }
-        m.swap(col, pivot);
-        let (done, rest) = m.split_at_mut(col + 1);
-        let pivot_row = &done[col];
-        for row in rest {
-            let f = row[col] / pivot_row[col];
-            for (x, p) in row[col..].iter_mut().zip(&pivot_row[col..]) {
-                *x -= f * p;
-            }
-        }
-    }
-    let mut x = [0f64; QUADRIC_TERMS];
-    for r in (0..QUADRIC_TERMS).rev() {
-        let tail: f64 = (r + 1..QUADRIC_TERMS).map(|c| m[r][c] * x[c]).sum();
-        x[r] = (m[r][QUADRIC_TERMS] - tail) / m[r][r];
-    }
-    Some(x)
-}
-
-/// The centroid of `points` and the unit normal of their least-squares plane (the covariance's
-/// eigenvector of least spread), or None for fewer than three points.
-pub(crate) fn tangent_plane(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
-    if points.len() < 3 {
-        return None;
-    }
-    let count = points.len() as f64;
-    let centroid = points.iter().sum::<DVec3>() / count;
-    let mut cov = [[0f64; 3]; 3];
-    for &d in points {
-        let d = d - centroid;
-        for (r, row) in cov.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v += d[r] * d[c] / count;
-            }
-        }
-    }
-    Some((centroid, smallest_eigenpair(cov).1))
-}
-
-/// The smallest eigenvalue of a symmetric 3×3 matrix and a unit eigenvector for it: the
-/// eigenvalues in closed form (the trigonometric solution of the characteristic cubic), the
-/// vector as the largest cross product of two rows of A − λI, which are orthogonal to it.
-fn smallest_eigenpair(a: [[f64; 3]; 3]) -> (f64, DVec3) {
-    let q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
-    let off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-    let diag = (a[0][0] - q).powi(2) + (a[1][1] - q).powi(2) + (a[2][2] - q).powi(2);
-    let p = ((diag + 2.0 * off) / 6.0).sqrt();
-    if p <= f64::EPSILON * q.abs().max(f64::MIN_POSITIVE) {
-        // A multiple of the identity: every direction is an eigenvector.
-        return (q, DVec3::Z);
-    }
-    let b = |r: usize, c: usize| (a[r][c] - if r == c { q } else { 0.0 }) / p;
-    let det = b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1))
-        - b(0, 1) * (b(1, 0) * b(2, 2) - b(1, 2) * b(2, 0))
-        + b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0));
-    let phi = (det / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
-    let lambda = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
-    let rows = [0, 1, 2].map(|r| {
-        DVec3::new(
-            a[r][0] - if r == 0 { lambda } else { 0.0 },
-            a[r][1] - if r == 1 { lambda } else { 0.0 },
-            a[r][2] - if r == 2 { lambda } else { 0.0 },
-        )
-    });
-    let best = [
-        rows[0].cross(rows[1]),
-        rows[0].cross(rows[2]),
-        rows[1].cross(rows[2]),
-    ]
-    .into_iter()
-    .max_by(|u, v| u.length_squared().total_cmp(&v.length_squared()))
-    .unwrap_or(DVec3::Z);
-    let len = best.length();
-    if len > 0.0 {
-        (lambda, best / len)
-    } else {
-        // Two equal smallest eigenvalues (a line-like neighbourhood): any vector orthogonal to
-        // the dominant row will do.
-        (lambda, rows[0].any_orthonormal_vector())
-    }
-}
-
 fn median(v: &mut [f32]) -> f32 {
     if v.is_empty() {
         return 0.0;
     }
     let mid = v.len() / 2;
     *v.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_smallest_eigenpair_of_a_flat_covariance_is_its_normal() {
-        // Points spread in the plane x + y + z = 0 (covariance I − nnᵀ, n = (1,1,1)/√3) plus a
-        // little thickness along n.
-        let n = DVec3::ONE.normalize();
-        let cov = |r: usize, c: usize| (if r == c { 1.0 } else { 0.0 }) - 0.99 * n[r] * n[c];
-        let a = [0, 1, 2].map(|r| [0, 1, 2].map(|c| cov(r, c)));
-        let (lambda, v) = smallest_eigenpair(a);
-        assert!((lambda - 0.01).abs() < 1e-12, "lambda {lambda}");
-        assert!(v.dot(n).abs() > 1.0 - 1e-12, "vector {v}");
-    }
-
-    #[test]
-    fn the_quadric_fit_recovers_a_paraboloid() {
-        let points: Vec<(f64, f64, f64)> = (0..25)
-            .map(|i| {
-                let (u, v) = ((i % 5) as f64 / 4.0 - 0.5, (i / 5) as f64 / 4.0 - 0.5);
-                (
-                    u,
-                    v,
-                    0.5 * u * u - 0.3 * u * v + 0.2 * v * v + 0.1 * u + 0.01,
-                )
-            })
-            .collect();
-        let c = fit_quadric(points.iter().copied(), points.len()).unwrap();
-        for (got, want) in c.iter().zip([0.5, -0.3, 0.2, 0.1, 0.0, 0.01]) {
-            assert!((got - want).abs() < 1e-9, "{c:?}");
-        }
-        // Collinear in the tangent plane: not enough to determine a quadric.
-        let line = (0..25).map(|i| (i as f64 / 24.0, 0.0, 0.0));
-        assert!(fit_quadric(line, 25).is_none());
-    }
-
-    #[test]
-    fn a_diagonal_matrix_gives_its_smallest_entry() {
-        let (lambda, v) = smallest_eigenpair([[3.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 2.0]]);
-        assert!((lambda - 0.5).abs() < 1e-12);
-        assert!(v.dot(DVec3::Y).abs() > 1.0 - 1e-12);
-    }
 }

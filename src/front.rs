@@ -330,7 +330,7 @@ impl<'a> Builder<'a> {
         // In pseudo-angle units: 1e-4 to 2e-4 radians.
         const SLACK: f32 = 1e-4;
         let [a, b, c] = t.map(|v| self.pos[v as usize]);
-        let corner_normal = (b - a).cross(c - a).normalize_or_zero();
+        let corner_normal = crate::geometry::triangle_normal(a, b, c);
         for i in 0..3 {
             let p = t[i];
             if !self.mesh.on_front(p) {
@@ -347,7 +347,6 @@ impl<'a> Builder<'a> {
             // fan's normal its edges project onto the front edges (at 90°: exactly). There the
             // sector is measured around the bisector of the two normals instead; on smooth
             // surfaces (folds under 60°) the fan's normal is the better axis and stays.
-            let fan = fan.normalize_or_zero();
             let axis = if fan.dot(corner_normal) < CREASE_AXIS_COS {
                 (fan + corner_normal).normalize_or(fan)
             } else {

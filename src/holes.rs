@@ -376,14 +376,12 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
         stack.push((i, k));
         stack.push((k, j));
     }
-    // Well-shaped throughout, the triangulation may fold against the mesh around it as far as
-    // the crease pass lets the growth (the flat cap of a tube, at 90° to its sides), as a
-    // 3-edge loop may (see `close_loop`).
-    let mut limits = hole_limits();
-    if best[0][n - 1] >= CREASE_MIN_ANGLE_DEG.to_radians() {
-        limits.cos_fold = limits.cos_fold.min(CREASE_FOLD_DEG.to_radians().cos());
-    }
-    if b.patch_is_valid(&patch, limits) {
+    // Well-shaped throughout, the triangulation may fold as far as the crease pass (the flat
+    // cap of a tube stands at 90° to its sides).
+    if b.patch_is_valid(
+        &patch,
+        crease_folds_if_shaped(hole_limits(), best[0][n - 1]),
+    ) {
         b.add_patch(&patch);
         true
     } else {
@@ -419,6 +417,20 @@ fn fill_around_a_point(b: &mut Builder, lp: &[u32]) -> bool {
     false
 }
 
+/// `limits`, folding as far as the crease pass lets the growth when the hole's triangles are as
+/// well shaped as that pass asks (smallest angle, in radians, at least its 25°): a hole at a
+/// sharp edge closes with good triangles, a sliver there does not.
+fn crease_folds_if_shaped(limits: PatchLimits, smallest_angle: f32) -> PatchLimits {
+    if smallest_angle >= CREASE_MIN_ANGLE_DEG.to_radians() {
+        PatchLimits {
+            cos_fold: limits.cos_fold.min(CREASE_FOLD_DEG.to_radians().cos()),
+            ..limits
+        }
+    } else {
+        limits
+    }
+}
+
 fn hole_limits() -> PatchLimits {
     PatchLimits {
         cos_fold: MAX_HOLE_FOLD_DEG.to_radians().cos(),
@@ -447,17 +459,10 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
             // as well shaped as the crease pass asks (a hole at a sharp edge of a coarse scan).
             let t = [lp[0], lp[1], lp[2]];
             let p = t.map(|v| b.pos[v as usize]);
-            let crease_shaped =
-                min_max_angle(p[0], p[1], p[2]).0 >= CREASE_MIN_ANGLE_DEG.to_radians();
-            let cos_fold = if crease_shaped {
-                limits.cos_fold.min(CREASE_FOLD_DEG.to_radians().cos())
-            } else {
-                limits.cos_fold
-            };
+            let smallest = min_max_angle(p[0], p[1], p[2]).0;
             let limits = PatchLimits {
                 guard_points: false,
-                cos_fold,
-                ..limits
+                ..crease_folds_if_shaped(limits, smallest)
             };
             return b.patch_is_valid(&[t], limits) && {
                 b.add_patch(&[t]);

@@ -14,9 +14,9 @@
 //! neighbours (see `front`), so none crosses the split.
 
 use crate::Error;
-use crate::denoise::tangent_plane;
 use crate::knn::{NONE, Neighbours};
 use crate::pipeline::Workers;
+use crate::surface_fit::tangent_plane;
 use glam::Vec3;
 use rayon::prelude::*;
 

@@ -32,6 +32,7 @@ mod pipeline;
 mod progress;
 mod rules;
 mod seed;
+mod surface_fit;
 mod tiles;
 pub mod topology;
 mod unionfind;

@@ -243,10 +243,8 @@ impl Mesh {
 
     /// Adds triangles grown elsewhere on vertices this mesh does not have yet (a tile's), and
     /// puts their boundary on the front. They must form a mesh whose every vertex is manifold,
-    /// as a builder's are.
-    /// Adds triangles grown elsewhere (the tiles), then links the front along their boundary.
-    /// Works in slices so that a million triangles still let `tick` report progress (and a
-    /// cancel) every few milliseconds.
+    /// as a builder's are. Works in slices so that a million triangles still let `tick` report
+    /// progress (and a cancel) every few milliseconds.
     pub(crate) fn insert_grown(
         &mut self,
         tris: &[[u32; 3]],

@@ -307,27 +307,24 @@ fn mesh_denoised(
     for (s, &c) in kept.iter().enumerate() {
         subset_of[c as usize] = s as u32;
     }
+    // What the inner run made of a kept point (internal index), in caller indices. The inner
+    // run does not denoise, so it reports only Used, Unused and Duplicate.
+    let kept_status =
+        |i: u32| match inner.point_status[subset_of[d.caller[i as usize] as usize] as usize] {
+            PointStatus::Duplicate(s) => PointStatus::Duplicate(kept[s as usize]),
+            other => other,
+        };
     let status = caller_status(n, d.first, d.caller, d.merged, |i| match d.verdicts[i] {
         denoise::Verdict::Outlier => PointStatus::Outlier,
-        denoise::Verdict::Covered(j) => PointStatus::Thinned(d.caller[j as usize]),
-        denoise::Verdict::Keep => {
-            match inner.point_status[subset_of[d.caller[i] as usize] as usize] {
-                PointStatus::Duplicate(s) => PointStatus::Duplicate(kept[s as usize]),
-                PointStatus::Thinned(s) => PointStatus::Thinned(kept[s as usize]),
-                other => other,
-            }
-        }
+        // The kept point stands for it — or, if the inner run merged that one as a near
+        // duplicate (the kept points are sparser, so their tolerance is wider), its
+        // representative.
+        denoise::Verdict::Covered(j) => match kept_status(j) {
+            PointStatus::Duplicate(r) => PointStatus::Thinned(r),
+            _ => PointStatus::Thinned(d.caller[j as usize]),
+        },
+        denoise::Verdict::Keep => kept_status(i as u32),
     });
-    // A kept point the inner run merged as a near duplicate (the kept points are sparser, so
-    // their tolerance is wider) hands its thinned points on to its representative.
-    let mut status = status;
-    for i in 0..n {
-        if let PointStatus::Thinned(j) = status[i] {
-            if let PointStatus::Duplicate(r) = status[j as usize] {
-                status[i] = PointStatus::Thinned(r);
-            }
-        }
-    }
     let triangles: Vec<[u32; 3]> = inner
         .triangles
         .iter()

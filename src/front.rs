@@ -594,7 +594,7 @@ impl<'a> Builder<'a> {
         self.within_reach_by(a, c, 1.0)
     }
 
-    fn within_reach_by(&self, a: u32, c: u32, factor: f32) -> bool {
+    pub(crate) fn within_reach_by(&self, a: u32, c: u32, factor: f32) -> bool {
         let d = self.pos[a as usize].distance_squared(self.pos[c as usize]) / (factor * factor);
         d <= self.reach2[a as usize] || d <= self.reach2[c as usize]
     }

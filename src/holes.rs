@@ -12,6 +12,7 @@
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
 use crate::geometry::min_max_angle;
+use crate::loop_triangulation::{FillBounds, best_triangulation};
 use crate::mesh::NONE;
 use crate::progress::{Reporter, Stage};
 use crate::rules::{CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG};
@@ -300,12 +301,12 @@ fn repair_and_fill(
 /// the rim of a half sphere) cannot be triangulated without long ones, so it stays open.
 const MAX_DIAGONAL_RATIO: f32 = 2.5;
 
-/// The best triangulation of the whole loop at once, by dynamic programming over its polygon
-/// (O(L³) for L ≤ `max_hole_edges`): it maximises the smallest angle, never uses an edge the
-/// mesh already has, never folds a triangle against the loop's mean normal by more than the
-/// hole fold limit, and never needs a diagonal over `MAX_DIAGONAL_RATIO` × the mean edge. Unlike
-/// ear clipping it reaches triangulations whose every first ear is a sliver (zig-zag loops with
-/// a reflex vertex, common where two parts of the front met).
+/// The best triangulation of the whole loop at once (see `loop_triangulation`): no diagonal
+/// the mesh already has, longer than `MAX_DIAGONAL_RATIO` × the mean edge or beyond the hole
+/// fillers' reach, and every fold within the hole limit; failing that, a triangulation as well
+/// shaped as the crease pass asks may fold as far as it lets the growth. Unlike ear clipping it
+/// reaches triangulations whose every first ear is a sliver (zig-zag loops with a reflex
+/// vertex, common where two parts of the front met).
 fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
     let n = lp.len();
     if n < 4 {
@@ -314,79 +315,41 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
     let p: Vec<glam::Vec3> = lp.iter().map(|&v| b.pos[v as usize]).collect();
     let mean_edge = (0..n).map(|i| p[i].distance(p[(i + 1) % n])).sum::<f32>() / n as f32;
     let max_edge = MAX_DIAGONAL_RATIO * mean_edge;
-    // Newell's normal of the loop polygon.
-    let mut normal = glam::Vec3::ZERO;
-    for i in 0..n {
-        let (a, c) = (p[i], p[(i + 1) % n]);
-        normal += glam::Vec3::new(
-            (a.y - c.y) * (a.z + c.z),
-            (a.z - c.z) * (a.x + c.x),
-            (a.x - c.x) * (a.y + c.y),
-        );
-    }
-    let normal = normal.normalize_or_zero();
-    if normal == glam::Vec3::ZERO {
-        return false;
-    }
-    let cos_fold = MAX_HOLE_FOLD_DEG.to_radians().cos();
-    let diagonal_ok = |i: usize, j: usize| -> bool {
-        (j == i + 1 || (i == 0 && j == n - 1))
-            || (p[i].distance(p[j]) <= max_edge && !b.mesh.edge_exists(lp[i], lp[j]))
-    };
-    let quality = |i: usize, k: usize, j: usize| -> f32 {
-        let t = crate::geometry::triangle_normal(p[i], p[k], p[j]);
-        if t.dot(normal) < cos_fold {
-            return f32::NEG_INFINITY;
-        }
-        min_max_angle(p[i], p[k], p[j]).0
-    };
-    // best[i][j]: the best smallest angle triangulating the sub-polygon i..=j; split[i][j]: its apex.
-    let mut best = vec![vec![f32::INFINITY; n]; n];
-    let mut split = vec![vec![usize::MAX; n]; n];
-    for len in 2..n {
-        for i in 0..n - len {
-            let j = i + len;
-            let mut cell = f32::NEG_INFINITY;
-            if diagonal_ok(i, j) {
-                // k indexes two rows of the table (best[i][k] and best[k][j]): a range is clearer
-                // than iterating one row and indexing the other.
-                #[allow(clippy::needless_range_loop)]
-                for k in i + 1..j {
-                    let q = quality(i, k, j).min(best[i][k]).min(best[k][j]);
-                    if q > cell {
-                        cell = q;
-                        split[i][j] = k;
-                    }
-                }
-            }
-            best[i][j] = cell;
-        }
-    }
-    if best[0][n - 1].is_nan() || best[0][n - 1] <= 0.0 {
-        return false;
-    }
-    let mut patch = Vec::with_capacity(n - 2);
-    let mut stack = vec![(0usize, n - 1)];
-    while let Some((i, j)) = stack.pop() {
-        if j <= i + 1 {
+    let across: Vec<Option<glam::Vec3>> = (0..n)
+        .map(|i| {
+            let (u, v) = (lp[i], lp[(i + 1) % n]);
+            (b.mesh.next[u as usize] == v)
+                .then(|| b.mesh.normals[b.mesh.front_tri[u as usize] as usize])
+        })
+        .collect();
+    let attempts: [(f32, f32); 2] = [
+        (MAX_HOLE_FOLD_DEG, 0.0),
+        (CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG),
+    ];
+    for (fold_deg, min_angle_deg) in attempts {
+        let bounds = FillBounds {
+            across: &across,
+            cos_fold: fold_deg.to_radians().cos(),
+            min_angle: min_angle_deg.to_radians(),
+        };
+        let edge_ok = |i: usize, j: usize| {
+            p[i].distance(p[j]) <= max_edge
+                && b.within_reach_by(lp[i], lp[j], HOLE_EDGE_REACH)
+                && !b.mesh.edge_exists(lp[i], lp[j])
+        };
+        let Some(fill) = best_triangulation(&p, &bounds, edge_ok) else {
             continue;
+        };
+        let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
+        if b.patch_is_valid(
+            &patch,
+            crease_folds_if_shaped(hole_limits(), fill.smallest_angle),
+        ) {
+            b.add_patch(&patch);
+            return true;
         }
-        let k = split[i][j];
-        patch.push([lp[i], lp[k], lp[j]]);
-        stack.push((i, k));
-        stack.push((k, j));
     }
-    // Well-shaped throughout, the triangulation may fold as far as the crease pass (the flat
-    // cap of a tube stands at 90° to its sides).
-    if b.patch_is_valid(
-        &patch,
-        crease_folds_if_shaped(hole_limits(), best[0][n - 1]),
-    ) {
-        b.add_patch(&patch);
-        true
-    } else {
-        false
-    }
+    false
 }
 
 /// A hole the front closed around a point it could not use (too close to an edge for rule 2)

@@ -26,6 +26,7 @@ mod grid;
 mod holes;
 mod knn;
 mod layers;
+mod loop_triangulation;
 mod mesh;
 mod params;
 mod pipeline;

@@ -27,7 +27,8 @@ pub struct Params {
     /// merged. Range [0, 0.1].
     pub duplicate_tolerance: f32,
     /// Boundary loops of at most this many edges left by the front are closed when that keeps the
-    /// mesh manifold and the rules hold; 3-edge loops are always tried. Range 3..=1000.
+    /// mesh manifold and the rules hold; 3-edge loops are always tried. Loops of up to 64 edges
+    /// are triangulated as a whole, longer ones by ears only. Range 3..=1000.
     pub max_hole_edges: usize,
     /// Seed again from the next unused point when a front is exhausted (beyond the paper, which
     /// grows one front). Turning it off reproduces the paper's single seed.

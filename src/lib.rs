@@ -20,6 +20,7 @@ mod cloud;
 mod dedup;
 mod denoise;
 mod error;
+mod flips;
 mod front;
 mod geometry;
 mod grid;

@@ -9,7 +9,7 @@ use crate::progress::{Reporter, Stage};
 use crate::rules::Rules;
 use crate::unionfind::UnionFind;
 use crate::{Error, Params, PointStatus, Summary, Triangulation};
-use crate::{dedup, denoise, holes, seed, tiles, topology};
+use crate::{dedup, denoise, flips, holes, seed, tiles, topology};
 use glam::Vec3;
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -220,6 +220,7 @@ fn run_stages(
             holes::dissolve_specks(&mut b, &mut rep)?;
         }
     }
+    flips::improve_angles(&mut b, workers, &mut rep)?;
     clock.lap(Stage::Holes);
 
     rep.force(Stage::Finish, 0.0)?;

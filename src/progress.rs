@@ -20,7 +20,7 @@ pub enum Stage {
     Denoise,
     /// Growing the mesh from seed triangles.
     Growth,
-    /// Closing small holes left by the front.
+    /// Closing small holes left by the front, then flipping edges toward better angles.
     Holes,
     /// Orienting components and counting loops.
     Finish,

@@ -1,0 +1,192 @@
+//! Edge flips toward better-shaped triangles, once the growth and the hole filling are done.
+//!
+//! The growth takes, for each front edge, the best candidate at that moment (the paper's local
+//! optimum), and a hole filler the best triangulation of its loop alone; neither sees the
+//! finished mesh. Where two fronts met, or a hole was closed, a sliver can remain beside a
+//! triangle whose shared edge, flipped to the other diagonal of the two, would give both
+//! better angles. Lawson's flips repair that: in the plane their fixed point is the Delaunay
+//! triangulation, whose smallest angles are the largest any triangulation of the points has.
+//!
+//! A flip replaces (a, b, c) and (b, a, d), which share a → b, by (a, d, c) and (d, b, c). It is
+//! made only where it leaves the surface in place: both pairs nearly flat (folded by at most
+//! `FLIP_FOLD_DEG`), neither new triangle turned against the old pair's normal (the quad is
+//! convex), the edge c–d new, and the new pair passing the growth's checks of topology, folds
+//! against its neighbours and intersections (exact, as everywhere). The covering guard is
+//! not asked: a point still unused here is never meshed, and the pair covers the same quad.
+//! Only triangles under `SLIVER_DEG` are looked at (the first sweep finds them in parallel, the
+//! next ones look around the quads the last one flipped), and a flip must raise the pair's
+//! smallest angle by `MIN_GAIN_DEG`: each flip raises the sorted list of the mesh's angles, so
+//! the sweeps end; there are at most `MAX_SWEEPS`. The vertices, the orientation, the boundary
+//! loops and the number of triangles stay as they were.
+//!
+//! Measured on `igea_1M_sampled` (a random sampling): triangles with an angle under 10°,
+//! 7.7% → 6.2% (CGAL's advancing front, which picks Delaunay facets: 6.0%), 0.85 s on 2 cores.
+
+use crate::Error;
+use crate::front::{Builder, PatchLimits};
+use crate::geometry::{angle_at, min_max_angle, triangle_normal};
+use crate::mesh::{NONE, has_half_edge};
+use crate::pipeline::Workers;
+use crate::progress::{Reporter, Stage};
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// Largest fold of the two triangles of a flip, before and after (degrees): under it, the other
+/// diagonal moves the surface by at most ~0.05 of the edge length.
+const FLIP_FOLD_DEG: f32 = 20.0;
+/// Pairs whose smallest angle is at least this (degrees) are left as they are.
+const SLIVER_DEG: f32 = 10.0;
+/// Smallest gain of the pair's smallest angle that makes a flip (degrees).
+const MIN_GAIN_DEG: f32 = 0.5;
+/// Sweeps over the triangles at most; a sweep that flips nothing ends them.
+const MAX_SWEEPS: usize = 4;
+/// How far the new edge may reach, in k-nearest radii (as the hole fillers' edges).
+const FLIP_EDGE_REACH: f32 = 1.25;
+
+/// Triangles per chunk of the parallel scan for slivers, between two progress ticks.
+const SCAN_CHUNK: usize = 1 << 18;
+
+/// Flips edges toward better angles (see the module); returns how many were flipped.
+pub(crate) fn improve_angles(
+    b: &mut Builder,
+    workers: &Workers,
+    rep: &mut Reporter,
+) -> Result<usize, Error> {
+    let sliver = SLIVER_DEG.to_radians();
+    // The first sweep looks at every sliver of the mesh, found in parallel; each later one at
+    // the slivers around the quads the sweep before flipped (nothing else changed).
+    let mut todo: Vec<u32> = Vec::new();
+    let total = b.mesh.tris.len();
+    for start in (0..total).step_by(SCAN_CHUNK) {
+        let (tris, pos) = (&b.mesh.tris, b.pos);
+        let end = (start + SCAN_CHUNK).min(total);
+        let found: Vec<u32> = workers.run(|| {
+            (start..end)
+                .into_par_iter()
+                .filter(|&t| is_sliver(tris[t], pos, sliver))
+                .map(|t| t as u32)
+                .collect()
+        });
+        todo.extend(found);
+        rep.tick(Stage::Holes, 0.95)?;
+    }
+    let mut flipped = 0;
+    for _ in 0..MAX_SWEEPS {
+        let mut touched: Vec<u32> = Vec::new();
+        for (done, &t) in todo.iter().enumerate() {
+            if done % 4096 == 0 {
+                rep.tick(Stage::Holes, 0.95)?;
+            }
+            let tri = b.mesh.tris[t as usize];
+            // A flip earlier in the sweep may have taken it.
+            if !is_sliver(tri, b.pos, sliver) {
+                continue;
+            }
+            // Longest edge first: a needle's only useful flip is across it.
+            let p = tri.map(|v| b.pos[v as usize]);
+            let len = |i: usize| p[i].distance_squared(p[(i + 1) % 3]);
+            let mut order = [0usize, 1, 2];
+            order.sort_by(|&x, &y| len(y).total_cmp(&len(x)));
+            for i in order {
+                if let Some(quad) = try_flip(b, t, tri[i], tri[(i + 1) % 3]) {
+                    touched.extend(quad);
+                    flipped += 1;
+                    break;
+                }
+                // A refused flip puts the pair back as new triangles: `t` is gone.
+                if b.mesh.tris[t as usize][0] == NONE {
+                    break;
+                }
+            }
+        }
+        if touched.is_empty() {
+            break;
+        }
+        todo = touched
+            .iter()
+            .flat_map(|&v| b.mesh.triangles_at(v))
+            .filter(|&t| is_sliver(b.mesh.tris[t as usize], b.pos, sliver))
+            .collect();
+        todo.sort_unstable();
+        todo.dedup();
+    }
+    Ok(flipped)
+}
+
+/// Whether a live triangle has an angle under `sliver` (radians).
+fn is_sliver(tri: [u32; 3], pos: &[Vec3], sliver: f32) -> bool {
+    if tri[0] == NONE {
+        return false;
+    }
+    let p = tri.map(|v| pos[v as usize]);
+    min_max_angle(p[0], p[1], p[2]).0 < sliver
+}
+
+/// Flips the edge a → b of triangle `t` if the module's conditions hold; returns the quad's
+/// corners if it did.
+fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
+    let m = &b.mesh;
+    let Some(other) = m
+        .triangles_at(from)
+        .find(|&s| has_half_edge(&m.tris[s as usize], to, from))
+    else {
+        return None; // a boundary edge
+    };
+    let (t1, t2) = (m.tris[t as usize], m.tris[other as usize]);
+    let apex = |tri: [u32; 3]| tri.into_iter().find(|&x| x != from && x != to);
+    let (Some(c), Some(d)) = (apex(t1), apex(t2)) else {
+        return None;
+    };
+    let (a, bb) = (from, to);
+    let pos = |v: u32| b.pos[v as usize];
+    // Lawson's test first, two angles instead of twelve: a convex flat pair whose angles
+    // opposite the shared edge sum to at most π is already the better of the two diagonals.
+    let opposite = angle_at(pos(c), pos(a), pos(bb)) + angle_at(pos(d), pos(bb), pos(a));
+    if c == d || opposite <= std::f32::consts::PI {
+        return None;
+    }
+    let new = [[a, d, c], [d, bb, c]];
+    let smallest = |tris: &[[u32; 3]; 2]| {
+        tris.iter()
+            .map(|t| min_max_angle(pos(t[0]), pos(t[1]), pos(t[2])).0)
+            .fold(f32::INFINITY, f32::min)
+    };
+    if smallest(&new) < smallest(&[t1, t2]) + MIN_GAIN_DEG.to_radians() {
+        return None;
+    }
+    if b.mesh.edge_exists(c, d) {
+        return None;
+    }
+    let normal = |t: [u32; 3]| triangle_normal(pos(t[0]), pos(t[1]), pos(t[2]));
+    let (n1, n2, m1, m2) = (normal(t1), normal(t2), normal(new[0]), normal(new[1]));
+    let flat = FLIP_FOLD_DEG.to_radians().cos();
+    let old_mean = n1 + n2;
+    if n1.dot(n2) < flat || m1.dot(m2) < flat || m1.dot(old_mean) <= 0.0 || m2.dot(old_mean) <= 0.0
+    {
+        return None;
+    }
+    // Take the pair out, check the flipped pair in its place, and put back whichever wins.
+    if !b.mesh.remove_triangle(t) {
+        return None;
+    }
+    if !b.mesh.remove_triangle(other) {
+        b.restore_triangle(t1);
+        return None;
+    }
+    let limits = PatchLimits {
+        cos_fold: b.rules.cos_max_normal,
+        max_secondary_angle: std::f32::consts::PI,
+        guard_front_points: false,
+        guard_points: false,
+        wide_guard: false,
+        edge_reach: FLIP_EDGE_REACH,
+    };
+    if b.patch_is_valid(&new, limits) {
+        b.mesh.apply_patch(&new, b.pos);
+        Some([a, bb, c, d])
+    } else {
+        b.restore_triangle(t2);
+        b.restore_triangle(t1);
+        None
+    }
+}

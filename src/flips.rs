@@ -102,6 +102,9 @@ pub(crate) fn improve_angles(
         if touched.is_empty() {
             break;
         }
+        // Quads share corners: each vertex's fan is walked once.
+        touched.sort_unstable();
+        touched.dedup();
         todo = touched
             .iter()
             .flat_map(|&v| b.mesh.triangles_at(v))

@@ -193,3 +193,66 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::knn::Neighbours;
+    use crate::rules::Rules;
+    use glam::DVec3;
+    use std::ops::ControlFlow;
+
+    /// Two triangles sharing the long diagonal a–b of a flat rhombus whose short diagonal c–d
+    /// is lifted by `lift`: flipped or not, and the triangles after.
+    fn flip_rhombus(lift: f32) -> (usize, Vec<[u32; 3]>) {
+        let pos = [
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.15, lift),
+            Vec3::new(0.0, -0.15, lift),
+        ];
+        let exact: Vec<DVec3> = pos.iter().map(|p| p.as_dvec3()).collect();
+        let ids: Vec<u32> = (0..4u32)
+            .flat_map(|i| (0..4u32).filter(move |&j| j != i))
+            .collect();
+        let nbrs = Neighbours { k: 3, ids };
+        let alive = [true; 4];
+        let rules = Rules::from_params(&crate::Params::default());
+        let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        // (a, b, c) and (b, a, d): angles of 8.5° at a and b.
+        b.insert_grown(&[[0, 1, 2], [1, 0, 3]], &mut rep, 0.0)
+            .unwrap();
+        let workers = Workers::new(1).unwrap();
+        let flipped = improve_angles(&mut b, &workers, &mut rep).unwrap();
+        let mut tris: Vec<[u32; 3]> = b
+            .mesh
+            .live_triangles()
+            .into_iter()
+            .map(|t| {
+                // Each triangle from its smallest index, orientation kept.
+                let i = (0..3).min_by_key(|&i| t[i]).unwrap();
+                [t[i], t[(i + 1) % 3], t[(i + 2) % 3]]
+            })
+            .collect();
+        tris.sort_unstable();
+        (flipped, tris)
+    }
+
+    #[test]
+    fn a_flat_sliver_pair_flips_to_the_other_diagonal_keeping_its_orientation() {
+        let (flipped, tris) = flip_rhombus(0.0);
+        assert_eq!(flipped, 1);
+        // (a, d, c) and (d, b, c): both wind like the pair they replace (normal +z).
+        assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
+    }
+
+    #[test]
+    fn a_folded_pair_is_left_as_it_is() {
+        // c and d 0.1 up: the pair folds by ~67°, beyond the 20° a flip may change.
+        let (flipped, tris) = flip_rhombus(0.1);
+        assert_eq!(flipped, 0);
+        assert_eq!(tris, vec![[0, 1, 2], [0, 3, 1]]);
+    }
+}

@@ -30,9 +30,10 @@ fn a_random_sampling_is_nearly_closed_with_few_slivers() {
     let report = assert_clean(&points, &mesh);
     assert!(used_share(&mesh) >= 0.998, "used {}", used_share(&mesh));
     // The Delaunay triangulation of such points has ~6% of triangles under 10°; the paper's
-    // rules applied as a filter gave ~15% and a loop per 500 points.
+    // rules applied as a filter gave ~15% and a loop per 500 points, the gated rules 7.8%,
+    // and the edge flips after them 6.2%.
     let slivers = share_under_10_degrees(&points, &mesh);
-    assert!(slivers < 0.09, "slivers {slivers}");
+    assert!(slivers < 0.067, "slivers {slivers}");
     assert!(
         report.boundary_loops * 2000 <= points.len(),
         "too many holes: {report:?}"

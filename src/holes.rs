@@ -99,11 +99,18 @@ pub(crate) fn dissolve_specks(b: &mut Builder, rep: &mut Reporter) -> Result<usi
     Ok(dissolved)
 }
 
-/// Closes the loops it can; returns how many were closed completely.
+/// Loops no filler closed, each as `front_loops` lists it (from its smallest vertex, in front
+/// order), so that a later sweep can pass over a loop that is still exactly the same.
+pub(crate) type FailedLoops = std::collections::HashSet<Vec<u32>>;
+
+/// Closes the loops it can; returns how many were closed completely. Loops that stay open are
+/// added to `failed`; with `skip_failed`, a loop already there is not tried again.
 pub(crate) fn close_holes(
     b: &mut Builder,
     max_edges: usize,
     rep: &mut Reporter,
+    failed: &mut FailedLoops,
+    skip_failed: bool,
 ) -> Result<usize, Error> {
     let mut closed = 0;
     let loops = front_loops(b);
@@ -115,12 +122,17 @@ pub(crate) fn close_holes(
         if lp.len() > max_edges.max(3) || lp.iter().any(|&v| !b.mesh.on_front(v)) {
             continue; // too long, or already changed by the repair of a neighbouring loop
         }
+        if skip_failed && failed.contains(&lp) {
+            continue;
+        }
         b.last_blocker = NONE;
         if fill(b, &lp)
             || widen_and_fill(b, &lp, max_edges)
             || repair_and_fill(b, &lp, max_edges, rep)?
         {
             closed += 1;
+        } else {
+            failed.insert(lp);
         }
     }
     Ok(closed)
@@ -492,7 +504,10 @@ mod tests {
         b.insert_grown(&[[0, 3, 1], [0, 2, 3], [1, 3, 2]], &mut rep, 0.0)
             .unwrap();
         assert_eq!(front_loops(&b), vec![vec![0, 1, 2]]);
-        assert_eq!(close_holes(&mut b, 24, &mut rep).unwrap(), 1);
+        assert_eq!(
+            close_holes(&mut b, 24, &mut rep, &mut FailedLoops::new(), false).unwrap(),
+            1
+        );
         assert!(front_loops(&b).is_empty());
         let mut tris = b.mesh.live_triangles();
         tris.sort_unstable();

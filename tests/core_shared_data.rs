@@ -84,11 +84,11 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 
 /// Issue 2 wants the closed models closed; they are not yet. These are the loops they keep
 /// (the fold-aware hole triangulation took the horse from 14 to 12, the bunny from 8 to 6, igea
-/// from 4 to 3): more is a regression.
+/// from 4 to 3, the late hole sweeps the horse to 11): more is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most) in [
-        ("horse_48485", 12),
+        ("horse_48485", 11),
         ("igea_134345", 3),
         // Five of them are the truth's own, the holes in its base.
         ("stanford_bunny_35947", 6),

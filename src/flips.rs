@@ -25,7 +25,7 @@
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
 use crate::geometry::{angle_at, min_max_angle, triangle_normal};
-use crate::mesh::{NONE, has_half_edge};
+use crate::mesh::NONE;
 use crate::pipeline::Workers;
 use crate::progress::{Reporter, Stage};
 use glam::Vec3;
@@ -129,10 +129,7 @@ fn is_sliver(tri: [u32; 3], pos: &[Vec3], sliver: f32) -> bool {
 /// corners if it did.
 fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
     let m = &b.mesh;
-    let Some(other) = m
-        .triangles_at(from)
-        .find(|&s| has_half_edge(&m.tris[s as usize], to, from))
-    else {
+    let Some(other) = m.triangle_holding(to, from) else {
         return None; // a boundary edge
     };
     let (t1, t2) = (m.tris[t as usize], m.tris[other as usize]);
@@ -197,9 +194,7 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::knn::Neighbours;
-    use crate::rules::Rules;
-    use glam::DVec3;
+    use crate::front::TinyCloud;
     use std::ops::ControlFlow;
 
     /// Two triangles sharing the long diagonal a–b of a flat rhombus whose short diagonal c–d
@@ -211,14 +206,8 @@ mod tests {
             Vec3::new(0.0, 0.15, lift),
             Vec3::new(0.0, -0.15, lift),
         ];
-        let exact: Vec<DVec3> = pos.iter().map(|p| p.as_dvec3()).collect();
-        let ids: Vec<u32> = (0..4u32)
-            .flat_map(|i| (0..4u32).filter(move |&j| j != i))
-            .collect();
-        let nbrs = Neighbours { k: 3, ids };
-        let alive = [true; 4];
-        let rules = Rules::from_params(&crate::Params::default());
-        let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
+        let cloud = TinyCloud::new(&pos);
+        let mut b = cloud.builder();
         let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
         let mut rep = Reporter::new(&mut cb);
         // (a, b, c) and (b, a, d): angles of 8.5° at a and b.

@@ -1009,3 +1009,37 @@ impl Under {
             && e(d, a) > self.inside[2] - h * self.wedge[2]
     }
 }
+
+/// A few points for the unit tests of the builder's users, each the neighbour of all the others,
+/// grown under the default rules.
+#[cfg(test)]
+pub(crate) struct TinyCloud {
+    pos: Vec<Vec3>,
+    exact: Vec<glam::DVec3>,
+    nbrs: Neighbours,
+    alive: Vec<bool>,
+}
+
+#[cfg(test)]
+impl TinyCloud {
+    pub(crate) fn new(pos: &[Vec3]) -> TinyCloud {
+        let n = pos.len() as u32;
+        let ids = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i))
+            .collect();
+        TinyCloud {
+            pos: pos.to_vec(),
+            exact: pos.iter().map(|p| p.as_dvec3()).collect(),
+            nbrs: Neighbours {
+                k: pos.len() - 1,
+                ids,
+            },
+            alive: vec![true; pos.len()],
+        }
+    }
+
+    pub(crate) fn builder(&self) -> Builder<'_> {
+        let rules = Rules::from_params(&crate::Params::default());
+        Builder::new(&self.pos, &self.exact, &self.nbrs, &self.alive, rules)
+    }
+}

@@ -99,13 +99,47 @@ pub(crate) fn dissolve_specks(b: &mut Builder, rep: &mut Reporter) -> Result<usi
     Ok(dissolved)
 }
 
+/// Full sweeps over every loop: the repair of one loop can leave a neighbour fillable.
+const FULL_SWEEPS: usize = 2;
+/// Sweeps after those, at most, while they close any; each passes over the loops that are
+/// exactly as they were when they last failed (raw bunny scans: 5991 → 5625 loops for 0.8 s
+/// more; sweeping everything again would cost 1.5 s a sweep there).
+const LATE_SWEEPS: usize = 4;
+
+/// Closes the holes it can, sweep after sweep (the specks go after the first); returns how
+/// many loops were closed.
+pub(crate) fn close_all(
+    b: &mut Builder,
+    max_edges: usize,
+    rep: &mut Reporter,
+) -> Result<usize, Error> {
+    let mut closed = 0;
+    let mut failed = FailedLoops::new();
+    for sweep in 0..FULL_SWEEPS + LATE_SWEEPS {
+        let late = sweep >= FULL_SWEEPS;
+        // A late sweep skips what failed in the last full sweep or a late one since.
+        if !late {
+            failed.clear();
+        }
+        let now = close_holes(b, max_edges, rep, &mut failed, late)?;
+        closed += now;
+        if sweep == 0 {
+            dissolve_specks(b, rep)?;
+        }
+        if late && now == 0 {
+            break;
+        }
+    }
+    Ok(closed)
+}
+
 /// Loops no filler closed, each as `front_loops` lists it (from its smallest vertex, in front
 /// order), so that a later sweep can pass over a loop that is still exactly the same.
-pub(crate) type FailedLoops = std::collections::HashSet<Vec<u32>>;
+type FailedLoops = std::collections::HashSet<Vec<u32>>;
 
-/// Closes the loops it can; returns how many were closed completely. Loops that stay open are
-/// added to `failed`; with `skip_failed`, a loop already there is not tried again.
-pub(crate) fn close_holes(
+/// Closes the loops it can in one sweep; returns how many were closed completely. Loops that
+/// stay open are added to `failed`; with `skip_failed`, a loop already there is not tried again.
+fn close_holes(
     b: &mut Builder,
     max_edges: usize,
     rep: &mut Reporter,
@@ -313,6 +347,15 @@ fn repair_and_fill(
 /// the rim of a half sphere) cannot be triangulated without long ones, so it stays open.
 const MAX_DIAGONAL_RATIO: f32 = 2.5;
 
+/// The longest new edge a filler may make across loop `lp` (see `MAX_DIAGONAL_RATIO`).
+fn max_diagonal(b: &Builder, lp: &[u32]) -> f32 {
+    let n = lp.len();
+    let perimeter: f32 = (0..n)
+        .map(|i| b.pos[lp[i] as usize].distance(b.pos[lp[(i + 1) % n] as usize]))
+        .sum();
+    MAX_DIAGONAL_RATIO * (perimeter / n as f32)
+}
+
 /// The best triangulation of the whole loop at once (see `loop_triangulation`): no diagonal
 /// the mesh already has, longer than `MAX_DIAGONAL_RATIO` × the mean edge or beyond the hole
 /// fillers' reach, and every fold within the hole limit; failing that, a triangulation as well
@@ -325,8 +368,7 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
         return false;
     }
     let p: Vec<glam::Vec3> = lp.iter().map(|&v| b.pos[v as usize]).collect();
-    let mean_edge = (0..n).map(|i| p[i].distance(p[(i + 1) % n])).sum::<f32>() / n as f32;
-    let max_edge = MAX_DIAGONAL_RATIO * mean_edge;
+    let max_edge = max_diagonal(b, lp);
     let across: Vec<Option<glam::Vec3>> = (0..n)
         .map(|i| {
             let (u, v) = (lp[i], lp[(i + 1) % n]);
@@ -420,12 +462,7 @@ fn hole_limits() -> PatchLimits {
 fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
     let limits = hole_limits();
     let max_angle = MAX_HOLE_ANGLE_DEG.to_radians();
-    let n0 = lp.len();
-    let mean_edge = (0..n0)
-        .map(|i| b.pos[lp[i] as usize].distance(b.pos[lp[(i + 1) % n0] as usize]))
-        .sum::<f32>()
-        / n0 as f32;
-    let max_edge = MAX_DIAGONAL_RATIO * mean_edge;
+    let max_edge = max_diagonal(b, &lp);
     while lp.len() >= 3 {
         if lp.len() == 3 {
             // A 3-edge loop has only this triangle to close it: it may lie over a point the
@@ -474,9 +511,8 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::knn::Neighbours;
-    use crate::rules::Rules;
-    use glam::{DVec3, Vec3};
+    use crate::front::TinyCloud;
+    use glam::Vec3;
     use std::ops::ControlFlow;
 
     /// Three faces of a regular tetrahedron leave the fourth as a 3-edge loop whose only
@@ -490,14 +526,8 @@ mod tests {
             Vec3::new(-1.0, 1.0, -1.0),
             Vec3::new(-1.0, -1.0, 1.0),
         ];
-        let exact: Vec<DVec3> = pos.iter().map(|p| p.as_dvec3()).collect();
-        let ids: Vec<u32> = (0..4u32)
-            .flat_map(|i| (0..4u32).filter(move |&j| j != i))
-            .collect();
-        let nbrs = Neighbours { k: 3, ids };
-        let alive = [true; 4];
-        let rules = Rules::from_params(&crate::Params::default());
-        let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
+        let cloud = TinyCloud::new(&pos);
+        let mut b = cloud.builder();
         // Outward faces (0, 3, 1), (0, 2, 3), (1, 3, 2); (0, 1, 2) is the hole.
         let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
         let mut rep = Reporter::new(&mut cb);

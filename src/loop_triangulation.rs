@@ -279,15 +279,20 @@ mod tests {
         worst
     }
 
-    #[test]
-    fn a_flat_square_gets_two_triangles() {
+    /// A flat unit square, counter-clockwise under +z, with the mesh around it flat too.
+    fn unit_square() -> ([Vec3; 4], [Option<Vec3>; 4]) {
         let p = [
             Vec3::new(0.0, 0.0, 0.0),
             Vec3::new(1.0, 0.0, 0.0),
             Vec3::new(1.0, 1.0, 0.0),
             Vec3::new(0.0, 1.0, 0.0),
         ];
-        let across = [Some(Vec3::Z); 4];
+        (p, [Some(Vec3::Z); 4])
+    }
+
+    #[test]
+    fn a_flat_square_gets_two_triangles() {
+        let (p, across) = unit_square();
         let bounds = FillBounds {
             across: &across,
             cos_fold: 0.5,
@@ -300,13 +305,7 @@ mod tests {
 
     #[test]
     fn a_forbidden_diagonal_is_not_used() {
-        let p = [
-            Vec3::new(0.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(0.0, 1.0, 0.0),
-        ];
-        let across = [Some(Vec3::Z); 4];
+        let (p, across) = unit_square();
         let bounds = FillBounds {
             across: &across,
             cos_fold: 0.5,

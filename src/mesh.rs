@@ -112,6 +112,12 @@ impl Mesh {
         })
     }
 
+    /// The triangle that holds the half-edge a → b, if any.
+    pub(crate) fn triangle_holding(&self, a: u32, b: u32) -> Option<u32> {
+        self.triangles_at(a)
+            .find(|&t| has_half_edge(&self.tris[t as usize], a, b))
+    }
+
     /// Whether some triangle has the edge {a, b}.
     pub(crate) fn edge_exists(&self, a: u32, b: u32) -> bool {
         self.triangles_at(a)
@@ -264,10 +270,7 @@ impl Mesh {
                 let t = self.tris[ti];
                 for i in 0..3 {
                     let (x, y) = (t[i], t[(i + 1) % 3]);
-                    let opposite = self
-                        .triangles_at(x)
-                        .any(|s| has_half_edge(&self.tris[s as usize], y, x));
-                    if !opposite {
+                    if self.triangle_holding(y, x).is_none() {
                         self.next[y as usize] = x;
                         self.prev[x as usize] = y;
                         self.front_tri[y as usize] = ti as u32;

@@ -55,9 +55,6 @@ impl Workers {
     }
 }
 
-/// Hole sweeps after the first two, at most (see `run_stages`).
-const LATE_HOLE_SWEEPS: usize = 4;
-
 /// Times each stage into the summary.
 struct Clock {
     times: Vec<(Stage, std::time::Duration)>,
@@ -215,27 +212,7 @@ fn run_stages(
     clock.lap(Stage::Growth);
 
     rep.force(Stage::Holes, 0.0)?;
-    // Two full sweeps: the repair of one loop can leave a neighbour fillable. Then up to
-    // `LATE_HOLE_SWEEPS` more while they close any, each passing over the loops that are exactly
-    // as they were when they last failed (raw bunny scans: 5991 → 5625 loops for 0.8 s more;
-    // sweeping everything again would cost 1.5 s a sweep there).
-    let mut holes_closed = 0;
-    let mut failed = holes::FailedLoops::new();
-    for sweep in 0..2 + LATE_HOLE_SWEEPS {
-        let late = sweep >= 2;
-        if !late {
-            failed.clear();
-        }
-        let closed =
-            holes::close_holes(&mut b, params.max_hole_edges, &mut rep, &mut failed, late)?;
-        holes_closed += closed;
-        if sweep == 0 {
-            holes::dissolve_specks(&mut b, &mut rep)?;
-        }
-        if late && closed == 0 {
-            break;
-        }
-    }
+    let holes_closed = holes::close_all(&mut b, params.max_hole_edges, &mut rep)?;
     flips::improve_angles(&mut b, workers, &mut rep)?;
     clock.lap(Stage::Holes);
 

@@ -480,6 +480,19 @@ impl<'a> Builder<'a> {
     /// Adds a valid patch and queues the front edges around it.
     pub(crate) fn add_patch(&mut self, patch: &[[u32; 3]]) {
         self.mesh.apply_patch(patch, self.pos);
+        self.confirm_patch(patch);
+    }
+
+    /// Adds a valid patch on trial: nothing is queued and no components join until
+    /// `confirm_patch`; until then it can be taken back with `Mesh::remove_triangle`, last
+    /// triangle first, and leaves nothing behind.
+    pub(crate) fn add_trial_patch(&mut self, patch: &[[u32; 3]]) {
+        self.mesh.apply_patch(patch, self.pos);
+    }
+
+    /// Confirms triangles added on trial: their components join and the front around them is
+    /// queued.
+    pub(crate) fn confirm_patch(&mut self, patch: &[[u32; 3]]) {
         self.join_components(patch);
         for t in patch {
             for &x in t {

@@ -16,6 +16,7 @@ use crate::loop_triangulation::{FillBounds, best_triangulation};
 use crate::mesh::NONE;
 use crate::progress::{Reporter, Stage};
 use crate::rules::{CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG};
+use glam::{Vec2, Vec3};
 
 const MAX_HOLE_ANGLE_DEG: f32 = 150.0;
 /// How far a hole triangle's new edge may reach, in k-nearest radii (the growth's bound is 1):
@@ -172,9 +173,139 @@ fn close_holes(
     Ok(closed)
 }
 
-/// The fillers in order: the fan from an enclosed point, the whole-loop triangulation, ears.
+/// The fillers in order: the fan from an enclosed point, the whole-loop triangulation, the
+/// points enclosed meshed first, ears.
 fn fill(b: &mut Builder, lp: &[u32]) -> bool {
-    fill_around_a_point(b, lp) || triangulate_loop(b, lp) || close_loop(b, lp.to_vec())
+    let free = free_neighbours(b, lp);
+    (!free.is_empty() && fill_around_a_point(b, lp, &free))
+        || triangulate_loop(b, lp)
+        || (!free.is_empty()
+            && lp.len() <= MAX_ENCLOSING_LOOP_EDGES
+            && fill_around_points(b, lp, &free))
+        || close_loop(b, lp.to_vec(), false)
+}
+
+/// The points near a loop that may still be meshed: the alive neighbours of its vertices not
+/// in the mesh, sorted by index. Most loops have none.
+fn free_neighbours(b: &Builder, lp: &[u32]) -> Vec<u32> {
+    let mut free: Vec<u32> = lp
+        .iter()
+        .flat_map(|&v| b.nbrs.of(v).iter().copied())
+        .filter(|&x| b.alive[x as usize] && !b.mesh.in_mesh(x))
+        .collect();
+    free.sort_unstable();
+    free.dedup();
+    free
+}
+
+/// Most free points a loop may enclose for `fill_around_points` to take them in.
+const MAX_ENCLOSED_POINTS: usize = 16;
+/// Longest loop `fill_around_points` is tried on. The short loops are where the growth left
+/// points against an edge it made (a 3-edge loop would otherwise close over them); longer ones
+/// are left to the repair's regrowth: trying every loop cost the raw bunny scans 1 s more in
+/// the hole stage and closed none more.
+const MAX_ENCLOSING_LOOP_EDGES: usize = 6;
+
+/// Those of the `free` points that a loop encloses: they project inside it on the plane of its
+/// Newell normal, no farther from that plane than its mean edge. A loop whose Newell normal
+/// points away from the mesh around it bounds the mesh from outside and encloses nothing.
+fn enclosed_points(b: &Builder, lp: &[u32], free: &[u32]) -> Vec<u32> {
+    let p: Vec<Vec3> = lp.iter().map(|&v| b.pos[v as usize]).collect();
+    let normal = crate::loop_triangulation::newell_normal(&p);
+    let n = p.len();
+    let around: Vec3 = (0..n)
+        .filter(|&i| b.mesh.next[lp[i] as usize] == lp[(i + 1) % n])
+        .map(|i| b.mesh.normals[b.mesh.front_tri[lp[i] as usize] as usize])
+        .sum();
+    if normal == Vec3::ZERO || normal.dot(around) <= 0.0 {
+        return Vec::new();
+    }
+    let centre = p.iter().sum::<Vec3>() / n as f32;
+    let mean_edge = (0..n).map(|i| p[i].distance(p[(i + 1) % n])).sum::<f32>() / n as f32;
+    let (e1, e2) = normal.any_orthonormal_pair();
+    let flat = |x: Vec3| Vec2::new((x - centre).dot(e1), (x - centre).dot(e2));
+    let ring: Vec<Vec2> = p.iter().map(|&x| flat(x)).collect();
+    free.iter()
+        .copied()
+        .filter(|&x| {
+            let q = b.pos[x as usize];
+            (q - centre).dot(normal).abs() <= mean_edge && winds_around(&ring, flat(q))
+        })
+        .collect()
+}
+
+/// Whether the closed polygon `ring` winds around `q` (a non-zero winding number).
+fn winds_around(ring: &[Vec2], q: Vec2) -> bool {
+    let n = ring.len();
+    let mut winding = 0i32;
+    for i in 0..n {
+        let (a, c) = (ring[i], ring[(i + 1) % n]);
+        let side = (c - a).perp_dot(q - a);
+        if a.y <= q.y && c.y > q.y && side > 0.0 {
+            winding += 1;
+        } else if a.y > q.y && c.y <= q.y && side < 0.0 {
+            winding -= 1;
+        }
+    }
+    winding != 0
+}
+
+/// A loop around free points the growth could not use (each too close to a loop edge for the
+/// distance rule, or in a notch its sectors refuse; a 3-edge loop would otherwise close over
+/// them) takes them in one at a time, each time by the best-shaped triangle from a loop edge
+/// to an enclosed point that passes the hole checks, and the loop left, enclosing none, is
+/// triangulated whole. All or nothing: unless the hole closes, the triangles are taken back.
+fn fill_around_points(b: &mut Builder, lp: &[u32], free: &[u32]) -> bool {
+    let mut inner = enclosed_points(b, lp, free);
+    if inner.is_empty() || inner.len() > MAX_ENCLOSED_POINTS {
+        return false;
+    }
+    let blocker = b.last_blocker;
+    let mut lp = lp.to_vec();
+    let limits = hole_limits();
+    let first = b.mesh.tris.len();
+    let mut moves: Vec<(f32, usize, usize)> = Vec::new();
+    while !inner.is_empty() {
+        moves.clear();
+        let n = lp.len();
+        for i in 0..n {
+            let (u, v) = (lp[i], lp[(i + 1) % n]);
+            if b.mesh.next[u as usize] != v {
+                continue;
+            }
+            let behind = b.mesh.normals[b.mesh.front_tri[u as usize] as usize];
+            for (j, &c) in inner.iter().enumerate() {
+                let [pu, pv, pc] = [u, v, c].map(|x| b.pos[x as usize]);
+                let normal = crate::geometry::triangle_normal(pu, pv, pc);
+                if normal.dot(behind) >= limits.cos_fold {
+                    moves.push((min_max_angle(pu, pv, pc).0, i, j));
+                }
+            }
+        }
+        moves.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+        let n = lp.len();
+        let Some(&(_, i, j)) = moves
+            .iter()
+            .find(|&&(_, i, j)| b.patch_is_valid(&[[lp[i], lp[(i + 1) % n], inner[j]]], limits))
+        else {
+            break;
+        };
+        b.add_trial_patch(&[[lp[i], lp[(i + 1) % n], inner[j]]]);
+        lp.insert(i + 1, inner.remove(j));
+    }
+    let closed = inner.is_empty() && (triangulate_loop(b, &lp) || close_loop(b, lp.clone(), true));
+    let added = first..b.mesh.tris.len();
+    if closed {
+        let tris = b.mesh.tris[added].to_vec();
+        b.confirm_patch(&tris);
+        return true;
+    }
+    for t in added.rev() {
+        let taken_back = b.mesh.remove_triangle(t as u32);
+        debug_assert!(taken_back, "a trial triangle is the last one at the front");
+    }
+    b.last_blocker = blocker;
+    false
 }
 
 /// Triangles a loop may take from the mesh around it before the widened loop is filled.
@@ -203,7 +334,10 @@ fn widen_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize) -> bool {
             b.last_blocker = NONE;
             // Only the fillers that change nothing when they fail: ear clipping may stop
             // half-way.
-            if fill_around_a_point(b, &wider) || triangulate_loop(b, &wider) {
+            let free = free_neighbours(b, &wider);
+            if (!free.is_empty() && fill_around_a_point(b, &wider, &free))
+                || triangulate_loop(b, &wider)
+            {
                 return true;
             }
             b.restore_triangle(tri);
@@ -408,25 +542,26 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
 
 /// A hole the front closed around a point it could not use (too close to an edge for rule 2)
 /// is filled by the fan from that point, which puts the point in the mesh.
-fn fill_around_a_point(b: &mut Builder, lp: &[u32]) -> bool {
-    let centre = lp
+fn fill_around_a_point(b: &mut Builder, lp: &[u32], free: &[u32]) -> bool {
+    let centre = lp.iter().fold(Vec3::ZERO, |s, &v| s + b.pos[v as usize]) / lp.len() as f32;
+    let mut inner: Vec<(f32, u32)> = free
         .iter()
-        .fold(glam::Vec3::ZERO, |s, &v| s + b.pos[v as usize])
-        / lp.len() as f32;
-    let mut inner: Vec<(f32, u32)> = lp
-        .iter()
-        .flat_map(|&v| b.nbrs.of(v).iter().copied())
-        .filter(|&x| b.alive[x as usize] && !b.mesh.in_mesh(x))
-        .map(|x| (b.pos[x as usize].distance_squared(centre), x))
+        .map(|&x| (b.pos[x as usize].distance_squared(centre), x))
         .collect();
     inner.sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
-    inner.dedup_by_key(|e| e.1);
     let limits = hole_limits();
     for &(_, x) in inner.iter().take(3) {
         let fan: Vec<[u32; 3]> = (0..lp.len())
             .map(|i| [lp[i], lp[(i + 1) % lp.len()], x])
             .collect();
-        if b.patch_is_valid(&fan, limits) {
+        let smallest = fan
+            .iter()
+            .map(|t| {
+                let p = t.map(|v| b.pos[v as usize]);
+                min_max_angle(p[0], p[1], p[2]).0
+            })
+            .fold(f32::INFINITY, f32::min);
+        if b.patch_is_valid(&fan, crease_folds_if_shaped(limits, smallest)) {
             b.add_patch(&fan);
             return true;
         }
@@ -459,7 +594,16 @@ fn hole_limits() -> PatchLimits {
     }
 }
 
-fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
+/// Clips the loop's ears, best-shaped first; with `trial`, adds them on trial (see
+/// `Builder::add_trial_patch`), for the caller to confirm or take back.
+fn close_loop(b: &mut Builder, mut lp: Vec<u32>, trial: bool) -> bool {
+    let add = |b: &mut Builder, t: [u32; 3]| {
+        if trial {
+            b.add_trial_patch(&[t]);
+        } else {
+            b.add_patch(&[t]);
+        }
+    };
     let limits = hole_limits();
     let max_angle = MAX_HOLE_ANGLE_DEG.to_radians();
     let max_edge = max_diagonal(b, &lp);
@@ -477,7 +621,7 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
                 ..crease_folds_if_shaped(limits, smallest)
             };
             return b.patch_is_valid(&[t], limits) && {
-                b.add_patch(&[t]);
+                add(b, t);
                 true
             };
         }
@@ -495,7 +639,7 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>) -> bool {
         for &(_, i) in &ears {
             let t = [lp[(i + len - 1) % len], lp[i], lp[(i + 1) % len]];
             if b.patch_is_valid(&[t], limits) {
-                b.add_patch(&[t]);
+                add(b, t);
                 lp.remove(i);
                 clipped = true;
                 break;
@@ -542,5 +686,51 @@ mod tests {
         let mut tris = b.mesh.live_triangles();
         tris.sort_unstable();
         assert_eq!(tris, vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]);
+    }
+
+    /// A flat 3-edge loop A B C, twice the spacing across, around three free points each lying
+    /// against one of its edges (the growth cannot take them: too close to the edge for the
+    /// distance rule). Its only triangle would lie over them; instead they are meshed first.
+    #[test]
+    fn a_three_edge_loop_takes_in_the_points_it_encloses() {
+        let h = 3f32.sqrt();
+        let xy = |x: f32, y: f32| Vec3::new(x, y, 0.0);
+        let pos = [
+            xy(0.0, 0.0),           // 0 A
+            xy(2.0, 0.0),           // 1 B
+            xy(1.0, h),             // 2 C
+            xy(1.0, -h),            // 3 D, below AB
+            xy(3.0, h),             // 4 E, beyond BC
+            xy(-1.0, h),            // 5 F, beyond CA
+            xy(-1.0, -h / 3.0),     // 6 beyond A
+            xy(3.0, -h / 3.0),      // 7 beyond B
+            xy(1.0, 5.0 * h / 3.0), // 8 beyond C
+            xy(1.0, 0.06),          // 9 against AB
+            xy(1.45, h / 2.0),      // 10 against BC
+            xy(0.55, h / 2.0),      // 11 against CA
+        ];
+        let cloud = TinyCloud::new(&pos);
+        let mut b = cloud.builder();
+        let ring = [
+            [1, 0, 3],
+            [0, 6, 3],
+            [0, 5, 6],
+            [0, 2, 5],
+            [2, 1, 4],
+            [1, 7, 4],
+            [1, 3, 7],
+            [2, 8, 5],
+            [2, 4, 8],
+        ];
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        b.insert_grown(&ring, &mut rep, 0.0).unwrap();
+        assert!(fill(&mut b, &[0, 1, 2]));
+        for p in [9, 10, 11] {
+            assert!(b.mesh.in_mesh(p), "point {p} left out");
+        }
+        // The ring's outer boundary is all that is open.
+        assert_eq!(front_loops(&b).len(), 1);
+        assert!(!front_loops(&b)[0].contains(&0));
     }
 }

@@ -234,7 +234,7 @@ pub(crate) fn best_triangulation(
 }
 
 /// Newell's normal of a polygon (unit, or zero when it has no area).
-fn newell_normal(p: &[Vec3]) -> Vec3 {
+pub(crate) fn newell_normal(p: &[Vec3]) -> Vec3 {
     let n = p.len();
     let mut normal = Vec3::ZERO;
     for i in 0..n {

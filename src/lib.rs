@@ -17,6 +17,7 @@
 
 pub mod angles;
 mod cloud;
+mod covered;
 mod dedup;
 mod denoise;
 mod error;

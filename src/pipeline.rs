@@ -213,6 +213,7 @@ fn run_stages(
 
     rep.force(Stage::Holes, 0.0)?;
     let holes_closed = holes::close_all(&mut b, params.max_hole_edges, &mut rep)?;
+    crate::covered::insert_covered_points(&mut b, &mut rep)?;
     flips::improve_angles(&mut b, workers, &mut rep)?;
     clock.lap(Stage::Holes);
 

@@ -20,7 +20,8 @@ pub enum Stage {
     Denoise,
     /// Growing the mesh from seed triangles.
     Growth,
-    /// Closing small holes left by the front, then flipping edges toward better angles.
+    /// Closing small holes left by the front, inserting the points the mesh passes over, then
+    /// flipping edges toward better angles.
     Holes,
     /// Orienting components and counting loops.
     Finish,

@@ -1,0 +1,288 @@
+//! Points the finished mesh passes over, put into it.
+//!
+//! The growth's covering guard refuses a triangle that would lie over a free point, but only
+//! within a prism half the triangle's longest edge deep. Across a sharp crease or a corner the
+//! front can still take chords under a point that stands higher than that: triangles with
+//! vertices on a cube's three faces leave the corner above them, unused, and the mesh bevels
+//! the corner off; triangles across a 90° edge do the same to a point on the edge. A hole
+//! closed by its only triangle can also lie over a point the front left in it.
+//!
+//! Once the holes are closed, each such point is put in the mesh as Bowyer and Watson insert
+//! a point: the triangles it stands over (it projects into them, no higher above their plane
+//! than their longest edge), connected across edges to the nearest of them, make a cavity —
+//! with the triangle across an edge the point projects next to, where one triangle alone would
+//! leave a sliver — and the fan from the point to the cavity's rim replaces them (for a point
+//! just over one triangle: one triangle → three; over an edge: two → four; over a bevel: the
+//! bevel → the corner). The fan passes the growth's checks (topology, folds, sectors, exact
+//! intersections); it may fold as far as the crease pass lets the growth when its triangles
+//! are as well shaped as that pass asks, else as far as the paper's rule 1 does. The cavity
+//! must be a disk that frees no vertex, and only points whose neighbour list holds every
+//! corner of it are taken, so no edge joins two layers the layer split separated.
+
+use crate::Error;
+use crate::front::{Builder, PatchLimits};
+use crate::geometry::{min_max_angle, triangle_normal};
+use crate::mesh::has_half_edge;
+use crate::progress::{Reporter, Stage};
+use crate::rules::{CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG};
+use glam::Vec3;
+
+/// A point whose projection has a barycentric coordinate under this share lies next to the
+/// edge opposite that corner: the triangle across that edge joins the cavity.
+const EDGE_SHARE: f32 = 0.15;
+/// Rounding slack on "projects inside" (barycentric units).
+const INSIDE_SLACK: f32 = 1e-4;
+/// Most triangles a cavity may have (a bevel over a corner has a handful).
+const MAX_CAVITY: usize = 8;
+
+/// A triangle a free point stands over, and the point's barycentric coordinates in it.
+struct Over {
+    tri: u32,
+    bary: [f32; 3],
+}
+
+/// Puts the free points the mesh passes over into it (see the module); returns how many.
+pub(crate) fn insert_covered_points(b: &mut Builder, rep: &mut Reporter) -> Result<usize, Error> {
+    let mut inserted = 0;
+    for p in 0..b.pos.len() as u32 {
+        if p % 4096 == 0 {
+            rep.tick(Stage::Holes, 0.9)?;
+        }
+        if !b.alive[p as usize] || b.mesh.in_mesh(p) {
+            continue;
+        }
+        let over = standing_over(b, p);
+        if over.is_empty() {
+            continue;
+        }
+        let Some(cavity) = cavity(b, p, &over) else {
+            continue;
+        };
+        if fill_cavity_from(b, p, &cavity) {
+            inserted += 1;
+        }
+    }
+    Ok(inserted)
+}
+
+/// The triangles free point `p` stands over, nearest plane first, among those whose corners
+/// are all neighbours of `p`: it projects into them, within their longest edge of their plane
+/// (twice the covering guard's depth: the points that guard missed stand higher).
+fn standing_over(b: &Builder, p: u32) -> Vec<Over> {
+    let row = b.nbrs.of(p);
+    let x = b.pos[p as usize];
+    let mut found: Vec<(f32, Over)> = Vec::new();
+    for &w in row {
+        for t in b.mesh.triangles_at(w) {
+            let tri = b.mesh.tris[t as usize];
+            // Each triangle once: from its first corner found in the row.
+            if tri.iter().find(|v| row.contains(v)) != Some(&w)
+                || !tri.iter().all(|v| row.contains(v))
+            {
+                continue;
+            }
+            let [a, c, d] = tri.map(|v| b.pos[v as usize]);
+            let normal = triangle_normal(a, c, d);
+            if normal == Vec3::ZERO {
+                continue;
+            }
+            let height = (x - a).dot(normal).abs();
+            let longest = a.distance(c).max(c.distance(d)).max(d.distance(a));
+            if height > longest {
+                continue;
+            }
+            if let Some(bary) = barycentric(x, [a, c, d], normal) {
+                found.push((height, Over { tri: t, bary }));
+            }
+        }
+    }
+    found.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.tri.cmp(&y.1.tri)));
+    found.into_iter().map(|(_, over)| over).collect()
+}
+
+/// Barycentric coordinates of `x` projected on the plane of `t` (unit `normal`), if inside.
+fn barycentric(x: Vec3, t: [Vec3; 3], normal: Vec3) -> Option<[f32; 3]> {
+    let area = |p: Vec3, q: Vec3, r: Vec3| (q - p).cross(r - p).dot(normal);
+    let whole = area(t[0], t[1], t[2]);
+    if whole <= 0.0 {
+        return None;
+    }
+    let bary = [
+        area(x, t[1], t[2]) / whole,
+        area(t[0], x, t[2]) / whole,
+        area(t[0], t[1], x) / whole,
+    ];
+    bary.iter().all(|&w| w >= -INSIDE_SLACK).then_some(bary)
+}
+
+/// The cavity of `p` (see the module): grown across edges from the nearest triangle it stands
+/// over, through the others it stands over and across the edges it projects next to. None when
+/// it is too large, is not a disk, or holds a vertex the fan could not keep (one inside it, or
+/// one outside the neighbour list of `p`).
+fn cavity(b: &Builder, p: u32, over: &[Over]) -> Option<Vec<u32>> {
+    let row = b.nbrs.of(p);
+    let mut cavity = vec![over[0].tri];
+    let mut i = 0;
+    while i < cavity.len() {
+        let t = cavity[i];
+        let tri = b.mesh.tris[t as usize];
+        let bary = over.iter().find(|o| o.tri == t).map(|o| o.bary);
+        for k in 0..3 {
+            let (x, y) = (tri[k], tri[(k + 1) % 3]);
+            let Some(across) = b.mesh.triangle_holding(y, x) else {
+                continue;
+            };
+            if cavity.contains(&across) {
+                continue;
+            }
+            // The edge x → y is opposite corner k + 2; a point next to two edges is next to
+            // their corner, where the triangles it stands over are the cavity already.
+            let beside = bary.is_some_and(|w| {
+                w[(k + 2) % 3] < EDGE_SHARE && w.iter().filter(|&&s| s < EDGE_SHARE).count() == 1
+            });
+            if beside || over.iter().any(|o| o.tri == across) {
+                cavity.push(across);
+                if cavity.len() > MAX_CAVITY {
+                    return None;
+                }
+            }
+        }
+        i += 1;
+    }
+    let tris: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
+    let mut corners: Vec<u32> = tris.iter().flatten().copied().collect();
+    corners.sort_unstable();
+    corners.dedup();
+    // A disk (V − E + F = 1, E counted from the half-edges, interior ones twice) whose every
+    // corner is on its rim: the fan keeps them all.
+    let rim = rim_edges(&tris);
+    let edges = (3 * tris.len() + rim.len()) / 2;
+    let disk = corners.len() + tris.len() == edges + 1;
+    let keeps_every_corner = corners
+        .iter()
+        .all(|&v| row.contains(&v) && rim.iter().any(|&(x, _)| x == v));
+    (keeps_every_corner && disk).then_some(cavity)
+}
+
+/// The half-edges of `tris` whose twin is not among them: the rim of the cavity, each in the
+/// orientation of its triangle.
+fn rim_edges(tris: &[[u32; 3]]) -> Vec<(u32, u32)> {
+    tris.iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+        .filter(|&(x, y)| !tris.iter().any(|s| has_half_edge(s, y, x)))
+        .collect()
+}
+
+/// Replaces the cavity by the fan from `p` to its rim if that fan passes the checks; returns
+/// whether it did. Nothing changes when it does not.
+fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
+    let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
+    let fan: Vec<[u32; 3]> = rim_edges(&old)
+        .into_iter()
+        .map(|(x, y)| [x, y, p])
+        .collect();
+    let pos = |v: u32| b.pos[v as usize];
+    let smallest = fan
+        .iter()
+        .map(|t| min_max_angle(pos(t[0]), pos(t[1]), pos(t[2])).0)
+        .fold(f32::INFINITY, f32::min);
+    let cos_fold = if smallest >= CREASE_MIN_ANGLE_DEG.to_radians() {
+        CREASE_FOLD_DEG.to_radians().cos()
+    } else {
+        b.rules.cos_max_normal
+    };
+    let limits = PatchLimits {
+        cos_fold,
+        max_secondary_angle: std::f32::consts::PI,
+        guard_front_points: false,
+        // The fan covers what the cavity did.
+        guard_points: false,
+        wide_guard: false,
+        // Every new edge joins `p` to a neighbour of it (see `cavity`): within its reach.
+        edge_reach: f32::INFINITY,
+    };
+    // Out in any order the mesh allows (a triangle whose removal would pinch a vertex waits
+    // for its neighbours); what was taken goes back, last first, when the fan fails.
+    let mut taken: Vec<usize> = Vec::new();
+    let mut progress = true;
+    while progress && taken.len() < cavity.len() {
+        progress = false;
+        for (i, &t) in cavity.iter().enumerate() {
+            if !taken.contains(&i) && b.mesh.remove_triangle(t) {
+                taken.push(i);
+                progress = true;
+            }
+        }
+    }
+    if taken.len() == cavity.len() && b.patch_is_valid(&fan, limits) {
+        b.mesh.apply_patch(&fan, b.pos);
+        return true;
+    }
+    for &i in taken.iter().rev() {
+        b.restore_triangle(old[i]);
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::front::TinyCloud;
+    use crate::progress::Reporter;
+    use std::ops::ControlFlow;
+
+    /// The unit square as two triangles (0, 1, 2) and (0, 2, 3), normal +z, with a free point
+    /// at `free`: how many points went in, and the triangles after.
+    fn square_over(free: Vec3) -> (usize, Vec<[u32; 3]>) {
+        let pos = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            free,
+        ];
+        let cloud = TinyCloud::new(&pos);
+        let mut b = cloud.builder();
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        b.insert_grown(&[[0, 1, 2], [0, 2, 3]], &mut rep, 0.0)
+            .unwrap();
+        let inserted = insert_covered_points(&mut b, &mut rep).unwrap();
+        let mut tris: Vec<[u32; 3]> = b
+            .mesh
+            .live_triangles()
+            .into_iter()
+            .map(|t| {
+                let i = (0..3).min_by_key(|&i| t[i]).unwrap();
+                [t[i], t[(i + 1) % 3], t[(i + 2) % 3]]
+            })
+            .collect();
+        tris.sort_unstable();
+        (inserted, tris)
+    }
+
+    #[test]
+    fn a_point_over_a_triangle_splits_it_in_three() {
+        let (inserted, tris) = square_over(Vec3::new(0.7, 0.25, 0.05));
+        assert_eq!(inserted, 1);
+        assert_eq!(tris, vec![[0, 1, 4], [0, 2, 3], [0, 4, 2], [1, 2, 4]]);
+    }
+
+    #[test]
+    fn a_point_over_an_edge_splits_the_edge() {
+        // Next to the diagonal 0–2: both triangles go, four come, and no sliver along it.
+        let (inserted, tris) = square_over(Vec3::new(0.52, 0.5, 0.03));
+        assert_eq!(inserted, 1);
+        assert_eq!(tris, vec![[0, 1, 4], [0, 4, 3], [1, 2, 4], [2, 3, 4]]);
+    }
+
+    #[test]
+    fn a_point_high_above_or_beside_the_mesh_stays_out() {
+        // Higher than the triangle's longest edge (√2): not under it.
+        let (inserted, _) = square_over(Vec3::new(0.7, 0.25, 1.5));
+        assert_eq!(inserted, 0);
+        // Beside the square: it projects into no triangle.
+        let (inserted, _) = square_over(Vec3::new(1.3, 0.5, 0.0));
+        assert_eq!(inserted, 0);
+    }
+}

@@ -21,10 +21,9 @@
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
-use crate::geometry::{min_max_angle, triangle_normal};
+use crate::geometry::{smallest_angle, triangle_normal};
 use crate::mesh::has_half_edge;
 use crate::progress::{Reporter, Stage};
-use crate::rules::{CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG};
 use glam::Vec3;
 
 /// A point whose projection has a barycentric coordinate under this share lies next to the
@@ -181,18 +180,8 @@ fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
         .into_iter()
         .map(|(x, y)| [x, y, p])
         .collect();
-    let pos = |v: u32| b.pos[v as usize];
-    let smallest = fan
-        .iter()
-        .map(|t| min_max_angle(pos(t[0]), pos(t[1]), pos(t[2])).0)
-        .fold(f32::INFINITY, f32::min);
-    let cos_fold = if smallest >= CREASE_MIN_ANGLE_DEG.to_radians() {
-        CREASE_FOLD_DEG.to_radians().cos()
-    } else {
-        b.rules.cos_max_normal
-    };
     let limits = PatchLimits {
-        cos_fold,
+        cos_fold: b.rules.cos_max_normal,
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
         // The fan covers what the cavity did.
@@ -200,7 +189,8 @@ fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
         wide_guard: false,
         // Every new edge joins `p` to a neighbour of it (see `cavity`): within its reach.
         edge_reach: f32::INFINITY,
-    };
+    }
+    .crease_folds_if_shaped(smallest_angle(&fan, b.pos));
     // Out in any order the mesh allows (a triangle whose removal would pinch a vertex waits
     // for its neighbours); what was taken goes back, last first, when the fan fails.
     let mut taken: Vec<usize> = Vec::new();
@@ -227,7 +217,7 @@ fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::front::TinyCloud;
+    use crate::front::{TinyCloud, canonical_triangles};
     use crate::progress::Reporter;
     use std::ops::ControlFlow;
 
@@ -248,17 +238,7 @@ mod tests {
         b.insert_grown(&[[0, 1, 2], [0, 2, 3]], &mut rep, 0.0)
             .unwrap();
         let inserted = insert_covered_points(&mut b, &mut rep).unwrap();
-        let mut tris: Vec<[u32; 3]> = b
-            .mesh
-            .live_triangles()
-            .into_iter()
-            .map(|t| {
-                let i = (0..3).min_by_key(|&i| t[i]).unwrap();
-                [t[i], t[(i + 1) % 3], t[(i + 2) % 3]]
-            })
-            .collect();
-        tris.sort_unstable();
-        (inserted, tris)
+        (inserted, canonical_triangles(&b.mesh))
     }
 
     #[test]

@@ -24,7 +24,7 @@
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
-use crate::geometry::{angle_at, min_max_angle, triangle_normal};
+use crate::geometry::{angle_at, min_max_angle, smallest_angle, triangle_normal};
 use crate::mesh::NONE;
 use crate::pipeline::Workers;
 use crate::progress::{Reporter, Stage};
@@ -146,12 +146,7 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         return None;
     }
     let new = [[a, d, c], [d, bb, c]];
-    let smallest = |tris: &[[u32; 3]; 2]| {
-        tris.iter()
-            .map(|t| min_max_angle(pos(t[0]), pos(t[1]), pos(t[2])).0)
-            .fold(f32::INFINITY, f32::min)
-    };
-    if smallest(&new) < smallest(&[t1, t2]) + MIN_GAIN_DEG.to_radians() {
+    if smallest_angle(&new, b.pos) < smallest_angle(&[t1, t2], b.pos) + MIN_GAIN_DEG.to_radians() {
         return None;
     }
     if b.mesh.edge_exists(c, d) {
@@ -194,7 +189,7 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::front::TinyCloud;
+    use crate::front::{TinyCloud, canonical_triangles};
     use std::ops::ControlFlow;
 
     /// Two triangles sharing the long diagonal a–b of a flat rhombus whose short diagonal c–d
@@ -215,18 +210,7 @@ mod tests {
             .unwrap();
         let workers = Workers::new(1).unwrap();
         let flipped = improve_angles(&mut b, &workers, &mut rep).unwrap();
-        let mut tris: Vec<[u32; 3]> = b
-            .mesh
-            .live_triangles()
-            .into_iter()
-            .map(|t| {
-                // Each triangle from its smallest index, orientation kept.
-                let i = (0..3).min_by_key(|&i| t[i]).unwrap();
-                [t[i], t[(i + 1) % 3], t[(i + 2) % 3]]
-            })
-            .collect();
-        tris.sort_unstable();
-        (flipped, tris)
+        (flipped, canonical_triangles(&b.mesh))
     }
 
     #[test]

@@ -57,6 +57,24 @@ pub(crate) struct PatchLimits {
     pub edge_reach: f32,
 }
 
+impl PatchLimits {
+    /// These limits, folding as far as the crease pass lets the growth when the patch's
+    /// triangles are as well shaped as that pass asks (smallest angle, in radians, at least its
+    /// 25°): a patch at a sharp edge goes in with good triangles, a sliver there does not.
+    pub(crate) fn crease_folds_if_shaped(self, smallest_angle: f32) -> PatchLimits {
+        if smallest_angle >= crate::rules::CREASE_MIN_ANGLE_DEG.to_radians() {
+            PatchLimits {
+                cos_fold: self
+                    .cos_fold
+                    .min(crate::rules::CREASE_FOLD_DEG.to_radians().cos()),
+                ..self
+            }
+        } else {
+            self
+        }
+    }
+}
+
 #[derive(Clone, Copy, PartialEq)]
 enum Pass {
     Relaxed,
@@ -1055,4 +1073,19 @@ impl TinyCloud {
         let rules = Rules::from_params(&crate::Params::default());
         Builder::new(&self.pos, &self.exact, &self.nbrs, &self.alive, rules)
     }
+}
+
+/// The live triangles of a test's mesh, each from its smallest index (orientation kept), sorted.
+#[cfg(test)]
+pub(crate) fn canonical_triangles(mesh: &Mesh) -> Vec<[u32; 3]> {
+    let mut tris: Vec<[u32; 3]> = mesh
+        .live_triangles()
+        .into_iter()
+        .map(|t| {
+            let i = (0..3).min_by_key(|&i| t[i]).unwrap();
+            [t[i], t[(i + 1) % 3], t[(i + 2) % 3]]
+        })
+        .collect();
+    tris.sort_unstable();
+    tris
 }

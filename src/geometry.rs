@@ -52,6 +52,16 @@ pub(crate) fn min_max_angle(a: Vec3, b: Vec3, c: Vec3) -> (f32, f32) {
     (x.min(y).min(z), x.max(y).max(z))
 }
 
+/// The smallest angle of the triangles `tris` over `pos` (radians; infinite for none).
+pub(crate) fn smallest_angle(tris: &[[u32; 3]], pos: &[Vec3]) -> f32 {
+    tris.iter()
+        .map(|t| {
+            let p = t.map(|v| pos[v as usize]);
+            min_max_angle(p[0], p[1], p[2]).0
+        })
+        .fold(f32::INFINITY, f32::min)
+}
+
 /// Counter-clockwise angle in [0, 2π) from `from` to `to` around `axis`, both projected onto
 /// the plane normal to `axis`.
 pub(crate) fn ccw_angle(from: Vec3, to: Vec3, axis: Vec3) -> f32 {

@@ -11,7 +11,7 @@
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
-use crate::geometry::min_max_angle;
+use crate::geometry::{min_max_angle, smallest_angle};
 use crate::loop_triangulation::{FillBounds, best_triangulation};
 use crate::mesh::NONE;
 use crate::progress::{Reporter, Stage};
@@ -177,11 +177,9 @@ fn close_holes(
 /// points enclosed meshed first, ears.
 fn fill(b: &mut Builder, lp: &[u32]) -> bool {
     let free = free_neighbours(b, lp);
-    (!free.is_empty() && fill_around_a_point(b, lp, &free))
+    fill_around_a_point(b, lp, &free)
         || triangulate_loop(b, lp)
-        || (!free.is_empty()
-            && lp.len() <= MAX_ENCLOSING_LOOP_EDGES
-            && fill_around_points(b, lp, &free))
+        || (lp.len() <= MAX_ENCLOSING_LOOP_EDGES && fill_around_points(b, lp, &free))
         || close_loop(b, lp.to_vec(), false)
 }
 
@@ -210,6 +208,9 @@ const MAX_ENCLOSING_LOOP_EDGES: usize = 6;
 /// Newell normal, no farther from that plane than its mean edge. A loop whose Newell normal
 /// points away from the mesh around it bounds the mesh from outside and encloses nothing.
 fn enclosed_points(b: &Builder, lp: &[u32], free: &[u32]) -> Vec<u32> {
+    if free.is_empty() {
+        return Vec::new();
+    }
     let p: Vec<Vec3> = lp.iter().map(|&v| b.pos[v as usize]).collect();
     let normal = crate::loop_triangulation::newell_normal(&p);
     let n = p.len();
@@ -283,14 +284,14 @@ fn fill_around_points(b: &mut Builder, lp: &[u32], free: &[u32]) -> bool {
             }
         }
         moves.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
-        let n = lp.len();
+        let move_at = |i: usize, j: usize| [lp[i], lp[(i + 1) % n], inner[j]];
         let Some(&(_, i, j)) = moves
             .iter()
-            .find(|&&(_, i, j)| b.patch_is_valid(&[[lp[i], lp[(i + 1) % n], inner[j]]], limits))
+            .find(|&&(_, i, j)| b.patch_is_valid(&[move_at(i, j)], limits))
         else {
             break;
         };
-        b.add_trial_patch(&[[lp[i], lp[(i + 1) % n], inner[j]]]);
+        b.add_trial_patch(&[move_at(i, j)]);
         lp.insert(i + 1, inner.remove(j));
     }
     let closed = inner.is_empty() && (triangulate_loop(b, &lp) || close_loop(b, lp.clone(), true));
@@ -334,8 +335,7 @@ fn widen_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize) -> bool {
             b.last_blocker = NONE;
             // Only the fillers that change nothing when they fail: ear clipping may stop
             // half-way.
-            let free = free_neighbours(b, &wider);
-            if (!free.is_empty() && fill_around_a_point(b, &wider, &free))
+            if fill_around_a_point(b, &wider, &free_neighbours(b, &wider))
                 || triangulate_loop(b, &wider)
             {
                 return true;
@@ -531,7 +531,7 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
         let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
         if b.patch_is_valid(
             &patch,
-            crease_folds_if_shaped(hole_limits(), fill.smallest_angle),
+            hole_limits().crease_folds_if_shaped(fill.smallest_angle),
         ) {
             b.add_patch(&patch);
             return true;
@@ -554,33 +554,13 @@ fn fill_around_a_point(b: &mut Builder, lp: &[u32], free: &[u32]) -> bool {
         let fan: Vec<[u32; 3]> = (0..lp.len())
             .map(|i| [lp[i], lp[(i + 1) % lp.len()], x])
             .collect();
-        let smallest = fan
-            .iter()
-            .map(|t| {
-                let p = t.map(|v| b.pos[v as usize]);
-                min_max_angle(p[0], p[1], p[2]).0
-            })
-            .fold(f32::INFINITY, f32::min);
-        if b.patch_is_valid(&fan, crease_folds_if_shaped(limits, smallest)) {
+        let shaped = limits.crease_folds_if_shaped(smallest_angle(&fan, b.pos));
+        if b.patch_is_valid(&fan, shaped) {
             b.add_patch(&fan);
             return true;
         }
     }
     false
-}
-
-/// `limits`, folding as far as the crease pass lets the growth when the hole's triangles are as
-/// well shaped as that pass asks (smallest angle, in radians, at least its 25°): a hole at a
-/// sharp edge closes with good triangles, a sliver there does not.
-fn crease_folds_if_shaped(limits: PatchLimits, smallest_angle: f32) -> PatchLimits {
-    if smallest_angle >= CREASE_MIN_ANGLE_DEG.to_radians() {
-        PatchLimits {
-            cos_fold: limits.cos_fold.min(CREASE_FOLD_DEG.to_radians().cos()),
-            ..limits
-        }
-    } else {
-        limits
-    }
 }
 
 fn hole_limits() -> PatchLimits {
@@ -618,7 +598,7 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>, trial: bool) -> bool {
             let smallest = min_max_angle(p[0], p[1], p[2]).0;
             let limits = PatchLimits {
                 guard_points: false,
-                ..crease_folds_if_shaped(limits, smallest)
+                ..limits.crease_folds_if_shaped(smallest)
             };
             return b.patch_is_valid(&[t], limits) && {
                 add(b, t);
@@ -655,7 +635,7 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>, trial: bool) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::front::TinyCloud;
+    use crate::front::{TinyCloud, canonical_triangles};
     use glam::Vec3;
     use std::ops::ControlFlow;
 
@@ -683,9 +663,10 @@ mod tests {
             1
         );
         assert!(front_loops(&b).is_empty());
-        let mut tris = b.mesh.live_triangles();
-        tris.sort_unstable();
-        assert_eq!(tris, vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]);
+        assert_eq!(
+            canonical_triangles(&b.mesh),
+            vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]
+        );
     }
 
     /// A flat 3-edge loop A B C, twice the spacing across, around three free points each lying

@@ -290,13 +290,34 @@ fn orient2(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {
     (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)
 }
 
-fn segments_cross_2d(p: (f64, f64), q: (f64, f64), r: (f64, f64), s: (f64, f64), tol: f64) -> bool {
+/// Whether segments pq and rs meet, touching included (`tol` is the orientation tolerance).
+/// Collinear segments meet only where their extents overlap: two edges along one straight line
+/// (points probed along a CAD part's edge, a grid's rows) are apart when their intervals are.
+fn segments_meet_2d(p: (f64, f64), q: (f64, f64), r: (f64, f64), s: (f64, f64), tol: f64) -> bool {
     let d1 = orient2(p, q, r);
     let d2 = orient2(p, q, s);
     let d3 = orient2(r, s, p);
     let d4 = orient2(r, s, q);
-    ((d1 > tol && d2 < -tol) || (d1 < -tol && d2 > tol))
-        && ((d3 > tol && d4 < -tol) || (d3 < -tol && d4 > tol))
+    if d1.abs() <= tol && d2.abs() <= tol {
+        // r and s on the line pq: compare extents along its longer axis.
+        let along = |a: (f64, f64)| {
+            if (q.0 - p.0).abs() >= (q.1 - p.1).abs() {
+                a.0
+            } else {
+                a.1
+            }
+        };
+        let (lo1, hi1) = min_max(along(p), along(q));
+        let (lo2, hi2) = min_max(along(r), along(s));
+        let slack = tol / (q.0 - p.0).hypot(q.1 - p.1).max(f64::MIN_POSITIVE);
+        return lo1 <= hi2 + slack && lo2 <= hi1 + slack;
+    }
+    ((d1 >= -tol && d2 <= tol) || (d1 <= tol && d2 >= -tol))
+        && ((d3 >= -tol && d4 <= tol) || (d3 <= tol && d4 >= -tol))
+}
+
+fn min_max(a: f64, b: f64) -> (f64, f64) {
+    if a <= b { (a, b) } else { (b, a) }
 }
 
 fn inside_2d(p: (f64, f64), t: [(f64, f64); 3], tol: f64) -> bool {
@@ -312,7 +333,7 @@ fn coplanar_triangles_intersect(a: [DVec3; 3], b: [DVec3; 3], n: DVec3) -> bool 
     let tol = EPS * scale2(&a, &b);
     for i in 0..3 {
         for j in 0..3 {
-            if segments_cross_2d(a2[i], a2[(i + 1) % 3], b2[j], b2[(j + 1) % 3], -tol) {
+            if segments_meet_2d(a2[i], a2[(i + 1) % 3], b2[j], b2[(j + 1) % 3], tol) {
                 return true;
             }
         }
@@ -476,6 +497,26 @@ mod tests {
         assert!(triangles_intersect(a, b, &[]));
         let far = [v(5., 5., 0.), v(6., 5., 0.), v(5., 6., 0.)];
         assert!(!triangles_intersect(a, far, &[]));
+    }
+
+    /// Coplanar triangles with edges on one straight line (points along a cube's edge) are
+    /// apart when those edges are, touch when the edges touch, overlap when they overlap.
+    #[test]
+    fn coplanar_triangles_with_collinear_edges_meet_only_where_the_edges_do() {
+        let a = [v(0., 0., 0.), v(1., 0., 0.), v(0.3, 1., 0.)];
+        let apart = [v(2., 0., 0.), v(3., 0., 0.), v(2.5, 1., 0.)];
+        assert!(!triangles_intersect(a, apart, &[]));
+        let below = [v(2., 0., 0.), v(3., 0., 0.), v(2.5, -1., 0.)];
+        assert!(!triangles_intersect(a, below, &[]));
+        // Corners at one spot without a shared vertex: a contact, hence an intersection.
+        let touching = [v(1., 0., 0.), v(3., 0., 0.), v(2.5, -1., 0.)];
+        assert!(triangles_intersect(a, touching, &[]));
+        let overlapping = [v(0.5, 0., 0.), v(2., 0., 0.), v(1.5, 1., 0.)];
+        assert!(triangles_intersect(a, overlapping, &[]));
+        // Along a line the projection does not keep axis-aligned.
+        let r = |p: Vec3| v(p.x * 0.6 - p.y * 0.8, p.x * 0.8 + p.y * 0.6, 0.7 * p.x);
+        assert!(!triangles_intersect(a.map(r), apart.map(r), &[]));
+        assert!(triangles_intersect(a.map(r), overlapping.map(r), &[]));
     }
 
     #[test]

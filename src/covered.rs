@@ -18,6 +18,13 @@
 //! are as well shaped as that pass asks, else as far as the paper's rule 1 does. The cavity
 //! must be a disk that frees no vertex, and only points whose neighbour list holds every
 //! corner of it are taken, so no edge joins two layers the layer split separated.
+//!
+//! Where the fan over that cavity folds more than it may (against the triangles around it or
+//! within itself), the cavity takes in, one at a time, the triangle across its rim that makes
+//! the fan fold least, while that helps: a corner the growth bevelled with a few triangles
+//! projects into one or two of them, and the fan over those folds back against the rest; over
+//! the whole bevel it is the corner. A point that projects into no triangle, only just outside
+//! one (a bevelled corner over a bevel's vertex), starts from that one.
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
@@ -29,8 +36,14 @@ use glam::Vec3;
 /// A point whose projection has a barycentric coordinate under this share lies next to the
 /// edge opposite that corner: the triangle across that edge joins the cavity.
 const EDGE_SHARE: f32 = 0.15;
-/// Rounding slack on "projects inside" (barycentric units).
-const INSIDE_SLACK: f32 = 1e-4;
+/// How far outside a triangle (barycentric units) a point may project and still stand over
+/// it: a point on a crease projects onto the chord across it at or just past the chord's edge
+/// (rounding alone puts it on either side of an exact grid's edge).
+const INSIDE_SLACK: f32 = 0.05;
+/// For a point that stands over no triangle within `INSIDE_SLACK`, the one nearest its plane
+/// within this: a corner the growth bevelled projects onto the bevel near one of its
+/// vertices, just outside every triangle there (the cavity then widens across the folds).
+const NEAR_SLACK: f32 = 0.2;
 /// Most triangles a cavity may have (a bevel over a corner has a handful).
 const MAX_CAVITY: usize = 8;
 
@@ -50,13 +63,18 @@ pub(crate) fn insert_covered_points(b: &mut Builder, rep: &mut Reporter) -> Resu
         if !b.alive[p as usize] || b.mesh.in_mesh(p) {
             continue;
         }
-        let over = standing_over(b, p);
+        let mut over = standing_over(b, p, INSIDE_SLACK);
+        if over.is_empty() {
+            over = standing_over(b, p, NEAR_SLACK);
+            over.truncate(1);
+        }
         if over.is_empty() {
             continue;
         }
-        let Some(cavity) = cavity(b, p, &over) else {
+        let Some(mut cavity) = cavity(b, p, &over) else {
             continue;
         };
+        widen_across_folds(b, p, &mut cavity);
         if fill_cavity_from(b, p, &cavity) {
             inserted += 1;
         }
@@ -67,7 +85,7 @@ pub(crate) fn insert_covered_points(b: &mut Builder, rep: &mut Reporter) -> Resu
 /// The triangles free point `p` stands over, nearest plane first, among those whose corners
 /// are all neighbours of `p`: it projects into them, within their longest edge of their plane
 /// (twice the covering guard's depth: the points that guard missed stand higher).
-fn standing_over(b: &Builder, p: u32) -> Vec<Over> {
+fn standing_over(b: &Builder, p: u32, slack: f32) -> Vec<Over> {
     let row = b.nbrs.of(p);
     let x = b.pos[p as usize];
     let mut found: Vec<(f32, Over)> = Vec::new();
@@ -90,7 +108,7 @@ fn standing_over(b: &Builder, p: u32) -> Vec<Over> {
             if height > longest {
                 continue;
             }
-            if let Some(bary) = barycentric(x, [a, c, d], normal) {
+            if let Some(bary) = barycentric(x, [a, c, d], normal, slack) {
                 found.push((height, Over { tri: t, bary }));
             }
         }
@@ -99,8 +117,9 @@ fn standing_over(b: &Builder, p: u32) -> Vec<Over> {
     found.into_iter().map(|(_, over)| over).collect()
 }
 
-/// Barycentric coordinates of `x` projected on the plane of `t` (unit `normal`), if inside.
-fn barycentric(x: Vec3, t: [Vec3; 3], normal: Vec3) -> Option<[f32; 3]> {
+/// Barycentric coordinates of `x` projected on the plane of `t` (unit `normal`), if inside
+/// or within `slack` of it.
+fn barycentric(x: Vec3, t: [Vec3; 3], normal: Vec3, slack: f32) -> Option<[f32; 3]> {
     let area = |p: Vec3, q: Vec3, r: Vec3| (q - p).cross(r - p).dot(normal);
     let whole = area(t[0], t[1], t[2]);
     if whole <= 0.0 {
@@ -111,7 +130,7 @@ fn barycentric(x: Vec3, t: [Vec3; 3], normal: Vec3) -> Option<[f32; 3]> {
         area(t[0], x, t[2]) / whole,
         area(t[0], t[1], x) / whole,
     ];
-    bary.iter().all(|&w| w >= -INSIDE_SLACK).then_some(bary)
+    bary.iter().all(|&w| w >= -slack).then_some(bary)
 }
 
 /// The cavity of `p` (see the module): grown across edges from the nearest triangle it stands
@@ -119,7 +138,6 @@ fn barycentric(x: Vec3, t: [Vec3; 3], normal: Vec3) -> Option<[f32; 3]> {
 /// it is too large, is not a disk, or holds a vertex the fan could not keep (one inside it, or
 /// one outside the neighbour list of `p`).
 fn cavity(b: &Builder, p: u32, over: &[Over]) -> Option<Vec<u32>> {
-    let row = b.nbrs.of(p);
     let mut cavity = vec![over[0].tri];
     let mut i = 0;
     while i < cavity.len() {
@@ -148,19 +166,114 @@ fn cavity(b: &Builder, p: u32, over: &[Over]) -> Option<Vec<u32>> {
         }
         i += 1;
     }
+    keeps_a_disk(b, p, &cavity).then_some(cavity)
+}
+
+/// Whether the cavity is a disk (V − E + F = 1, E counted from the half-edges, interior ones
+/// twice) whose every corner is on its rim and a neighbour of `p`: the fan keeps them all.
+fn keeps_a_disk(b: &Builder, p: u32, cavity: &[u32]) -> bool {
+    let row = b.nbrs.of(p);
     let tris: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
     let mut corners: Vec<u32> = tris.iter().flatten().copied().collect();
     corners.sort_unstable();
     corners.dedup();
-    // A disk (V − E + F = 1, E counted from the half-edges, interior ones twice) whose every
-    // corner is on its rim: the fan keeps them all.
     let rim = rim_edges(&tris);
     let edges = (3 * tris.len() + rim.len()) / 2;
     let disk = corners.len() + tris.len() == edges + 1;
-    let keeps_every_corner = corners
+    disk && corners
         .iter()
-        .all(|&v| row.contains(&v) && rim.iter().any(|&(x, _)| x == v));
-    (keeps_every_corner && disk).then_some(cavity)
+        .all(|&v| row.contains(&v) && rim.iter().any(|&(x, _)| x == v))
+}
+
+/// Takes into the cavity, one at a time, a triangle across its rim whose plane `p` is near,
+/// while the fan from `p` folds more than it may (against the mesh around or within itself)
+/// and the triangle taken makes it fold less. At a corner the growth bevelled, `p` projects
+/// onto the bevel's outer triangles just past their corners, so the cavity found from where
+/// it projects inside is part of the bevel, and the fan over it folds back against the rest;
+/// over the whole bevel, the fan is the corner.
+fn widen_across_folds(b: &Builder, p: u32, cavity: &mut Vec<u32>) {
+    let mut margin = fold_margin(b, p, cavity);
+    while margin < 0.0 && cavity.len() < MAX_CAVITY {
+        let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
+        let mut best: Option<(f32, u32)> = None;
+        for (x, y) in rim_edges(&old) {
+            let Some(across) = b.mesh.triangle_holding(y, x) else {
+                continue;
+            };
+            if !near_the_plane_of(b, p, across) {
+                continue;
+            }
+            cavity.push(across);
+            if keeps_a_disk(b, p, cavity) {
+                let m = fold_margin(b, p, cavity);
+                if best.is_none_or(|(bm, bt)| m > bm || (m == bm && across < bt)) {
+                    best = Some((m, across));
+                }
+            }
+            cavity.pop();
+        }
+        match best {
+            Some((m, across)) if m > margin => {
+                cavity.push(across);
+                margin = m;
+            }
+            _ => return,
+        }
+    }
+}
+
+/// Whether `p` is within a triangle's longest edge of its plane (where it projects is for the
+/// folds to judge: a bevel's far triangles lie beside the corner's projection).
+fn near_the_plane_of(b: &Builder, p: u32, t: u32) -> bool {
+    let x = b.pos[p as usize];
+    let [a, c, d] = b.mesh.tris[t as usize].map(|v| b.pos[v as usize]);
+    let normal = triangle_normal(a, c, d);
+    let longest = a.distance(c).max(c.distance(d)).max(d.distance(a));
+    normal != Vec3::ZERO && (x - a).dot(normal).abs() <= longest
+}
+
+/// How far (in cosine) the fan from `p` over the cavity stays within the fold it may make:
+/// its sharpest fold against the triangles across the rim or between its own triangles,
+/// against the limit; negative when it folds too far.
+fn fold_margin(b: &Builder, p: u32, cavity: &[u32]) -> f32 {
+    let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
+    let fan = fan_over(&old, p);
+    let normal = |t: &[u32; 3]| {
+        let q = t.map(|v| b.pos[v as usize]);
+        triangle_normal(q[0], q[1], q[2])
+    };
+    let normals: Vec<Vec3> = fan.iter().map(normal).collect();
+    let mut worst = 1.0f32;
+    for (i, t) in fan.iter().enumerate() {
+        if let Some(across) = b.mesh.triangle_holding(t[1], t[0]) {
+            worst = worst.min(normals[i].dot(b.mesh.normals[across as usize]));
+        }
+        // The fan triangle after this one around `p` starts where this one ends.
+        if let Some(j) = fan.iter().position(|s| s[0] == t[1]) {
+            worst = worst.min(normals[i].dot(normals[j]));
+        }
+    }
+    worst - fan_limits(b, &fan).cos_fold
+}
+
+/// The fan from `p` to the rim of the triangles `old`.
+fn fan_over(old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
+    rim_edges(old).into_iter().map(|(x, y)| [x, y, p]).collect()
+}
+
+/// The checks a fan passes: the paper's fold, or the crease pass's when it is well shaped;
+/// no point guard (the fan covers what the cavity did); every new edge joins `p` to a
+/// neighbour of it (see `cavity`), within its reach.
+fn fan_limits(b: &Builder, fan: &[[u32; 3]]) -> PatchLimits {
+    PatchLimits {
+        cos_fold: b.rules.cos_max_normal,
+        max_secondary_angle: std::f32::consts::PI,
+        guard_front_points: false,
+        guard_points: false,
+        wide_guard: false,
+        edge_reach: f32::INFINITY,
+    }
+    .crease_folds_if_shaped(smallest_angle(fan, b.pos))
 }
 
 /// The half-edges of `tris` whose twin is not among them: the rim of the cavity, each in the
@@ -176,21 +289,8 @@ fn rim_edges(tris: &[[u32; 3]]) -> Vec<(u32, u32)> {
 /// whether it did. Nothing changes when it does not.
 fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
     let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
-    let fan: Vec<[u32; 3]> = rim_edges(&old)
-        .into_iter()
-        .map(|(x, y)| [x, y, p])
-        .collect();
-    let limits = PatchLimits {
-        cos_fold: b.rules.cos_max_normal,
-        max_secondary_angle: std::f32::consts::PI,
-        guard_front_points: false,
-        // The fan covers what the cavity did.
-        guard_points: false,
-        wide_guard: false,
-        // Every new edge joins `p` to a neighbour of it (see `cavity`): within its reach.
-        edge_reach: f32::INFINITY,
-    }
-    .crease_folds_if_shaped(smallest_angle(&fan, b.pos));
+    let fan = fan_over(&old, p);
+    let limits = fan_limits(b, &fan);
     // Out in any order the mesh allows (a triangle whose removal would pinch a vertex waits
     // for its neighbours); what was taken goes back, last first, when the fan fails.
     let mut taken: Vec<usize> = Vec::new();

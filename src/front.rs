@@ -975,14 +975,18 @@ impl<'a> Builder<'a> {
 const WEDGE_SLOPE: f32 = 0.25;
 
 /// The prism over a triangle in which a point counts as lying under it: within half the
-/// triangle's longest edge of its plane, and in projection strictly inside its edges that
-/// the mesh already has; beyond an edge it would add, the prism widens into a shallow wedge. A
+/// triangle's longest edge of its plane, and in projection inside its edges, the edges
+/// included; beyond an edge it would add, the prism widens into a shallow wedge. On an edge
+/// the mesh already has counts as under: on an exactly gridded part, a chord across a crease
+/// projects the point of the crease between its ends exactly onto that edge, and a point the
+/// mesh across the edge holds lies beyond it by that triangle's height, never on it. A
 /// point on a new edge, or above it where the surface bends (over the ridge between this
 /// triangle and the next one across that edge, which projects outside both), is under it:
 /// otherwise the two would sandwich it, never meshed.
 struct Under {
     corners: [Vec3; 3],
-    /// Per edge (corner i to i + 1): the signed area a point must exceed to be inside it.
+    /// Per edge (corner i to i + 1): the signed area a point must exceed to be inside it (a
+    /// rounding margin below zero).
     inside: [f32; 3],
     /// Per edge: its length if new (the wedge's slope), else 0.
     wedge: [f32; 3],
@@ -1007,7 +1011,7 @@ impl Under {
         let edges = [b - a, d - b, a - d];
         Under {
             corners,
-            inside: new_edges.map(|new| if new { -margin } else { margin }),
+            inside: [-margin; 3],
             wedge: [0, 1, 2].map(|i| {
                 if new_edges[i] {
                     WEDGE_SLOPE * edges[i].length()
@@ -1088,4 +1092,49 @@ pub(crate) fn canonical_triangles(mesh: &Mesh) -> Vec<[u32; 3]> {
         .collect();
     tris.sort_unstable();
     tris
+}
+
+#[cfg(test)]
+mod under_tests {
+    use super::Under;
+    use glam::Vec3;
+
+    fn v(x: f32, y: f32, z: f32) -> Vec3 {
+        Vec3::new(x, y, z)
+    }
+
+    const CORNERS: [Vec3; 3] = [
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(2.0, 0.0, 0.0),
+        Vec3::new(0.0, 2.0, 0.0),
+    ];
+
+    #[test]
+    fn a_point_inside_the_prism_is_under_and_one_beyond_it_is_not() {
+        let under = Under::new(CORNERS, [false; 3]);
+        assert!(under.holds(v(0.5, 0.5, 0.3)));
+        assert!(under.holds(v(0.5, 0.5, -0.9)));
+        // Deeper than half the longest edge (√8 / 2).
+        assert!(!under.holds(v(0.5, 0.5, 1.5)));
+        // Beyond an edge the mesh has.
+        assert!(!under.holds(v(1.0, -0.05, -0.5)));
+    }
+
+    /// A point projecting exactly onto an edge the mesh has, below it: a cube's edge point
+    /// under a chord across the crease, on an exactly gridded part. It is under.
+    #[test]
+    fn a_point_exactly_on_an_existing_edge_is_under() {
+        let under = Under::new(CORNERS, [false; 3]);
+        assert!(under.holds(v(1.0, 0.0, -0.7)));
+        assert!(under.holds(v(1.0, 1.0, 0.5)));
+    }
+
+    /// Beyond a new edge the prism widens with the height: a point above the ridge there is
+    /// under; beyond an edge the mesh has, it is not.
+    #[test]
+    fn the_prism_widens_beyond_new_edges_only() {
+        let point = v(1.0, -0.1, 0.8);
+        assert!(Under::new(CORNERS, [true, false, false]).holds(point));
+        assert!(!Under::new(CORNERS, [false, true, true]).holds(point));
+    }
 }

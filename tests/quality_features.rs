@@ -54,47 +54,69 @@ fn deepest_centroid(points: &[[f32; 3]], mesh: &lot::Triangulation, side: f32) -
         .fold(0.0f32, f32::max)
 }
 
+/// Jittered cubes of several sizes (side in spacings, jitter seed).
+const CUBES: [(usize, u64); 7] = [
+    (12, 1),
+    (16, 9),
+    (20, 4),
+    (25, 7),
+    (30, 2),
+    (30, 3),
+    (40, 5),
+];
+
 #[test]
 fn a_cube_with_sharp_edges_comes_out_closed() {
-    for (side, seed) in [(12, 1), (20, 4), (30, 2), (30, 3)] {
+    for (side, seed) in CUBES {
         let points = cube(side, 0.3, &mut Rng(seed));
         let mesh = lot::triangulate(&points, &Params::default()).unwrap();
         let report = assert_clean(&points, &mesh);
         let s = &mesh.summary;
-        // One piece across all twelve 90° creases and eight corners, the points used, at most
-        // two small holes (before the crease-aware sector test: 3–6 pieces, one per face or two,
-        // with the creases left open).
+        // One closed piece across all twelve 90° creases and eight corners, every point in it
+        // (before the crease-aware sector test: 3–6 pieces, one per face or two, with the
+        // creases left open; before collinear edges were told apart by the intersection test,
+        // a 3-edge hole along a cube edge stayed open; before the covered points' cavities
+        // grew across folds, an edge or corner point a bevel passed under stayed out).
         assert_eq!(s.components, 1, "side {side}, seed {seed}: {s:?}");
-        assert!(s.boundary_loops <= 2, "side {side}, seed {seed}: {s:?}");
-        assert_eq!(report.boundary_loops, s.boundary_loops);
-        assert!(
-            used_share(&mesh) >= 0.995,
-            "side {side}, seed {seed}: {s:?}"
-        );
-        // No triangle bridges a face or a whole corner region: none sinks a spacing deep.
-        let deepest = deepest_centroid(&points, &mesh, side as f32);
-        assert!(
-            deepest < 1.0,
-            "side {side}, seed {seed}: a centroid {deepest} inside"
-        );
+        assert_eq!(s.boundary_loops, 0, "side {side}, seed {seed}: {s:?}");
+        assert_eq!(report.boundary_loops, 0);
+        assert_eq!(s.unused_points, 0, "side {side}, seed {seed}: {s:?}");
+        assert_eq!(used_share(&mesh), 1.0, "side {side}, seed {seed}: {s:?}");
     }
 }
 
 #[test]
-#[ignore = "known bug, issue 7 item 2: a triangle joining three faces can cut a cube's corner \
-            (it folds 54.7° against each face, inside the paper's 60°)"]
 fn no_triangle_cuts_a_cube_corner() {
-    let side = 20;
-    let points = cube(side, 0.3, &mut Rng(4));
-    let mesh = lot::triangulate(&points, &Params::default()).unwrap();
-    // A triangle across an edge has vertices on both faces, a spacing or less from the edge;
-    // its centroid then sinks at most ~1/3 spacing below the surface. One that cuts a corner,
-    // with a vertex on each of three faces a spacing from the corner, sinks ~2/3 spacing.
-    let deepest = deepest_centroid(&points, &mesh, side as f32);
-    assert!(
-        deepest < 0.5,
-        "a triangle centroid {deepest} inside the cube"
-    );
+    for (side, seed) in CUBES {
+        let points = cube(side, 0.3, &mut Rng(seed));
+        let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+        // A triangle across an edge has vertices on both faces, a spacing or less from the
+        // edge; its centroid then sinks at most ~1/3 spacing below the surface. One that cuts a
+        // corner, with a vertex on each of three faces a spacing from the corner, sinks ~2/3
+        // spacing (side 20, seed 4 had one until the covered points' cavities grew across
+        // folds and put the corner back).
+        let deepest = deepest_centroid(&points, &mesh, side as f32);
+        assert!(
+            deepest < 0.5,
+            "side {side}, seed {seed}: a triangle centroid {deepest} inside the cube"
+        );
+    }
+}
+
+/// A cube sampled on an exact grid, as a CAD exporter writes one: every face's points lie in
+/// rows on straight lines, the edges' points on the cube's edges. Coplanar triangles with edges
+/// on one line are apart unless those edges overlap; the mesh closes.
+#[test]
+fn a_cube_sampled_on_an_exact_grid_comes_out_closed() {
+    for side in [10usize, 25] {
+        let points = cube(side, 0.0, &mut Rng(1));
+        let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+        assert_clean(&points, &mesh);
+        let s = &mesh.summary;
+        assert_eq!(s.components, 1, "side {side}: {s:?}");
+        assert_eq!(s.boundary_loops, 0, "side {side}: {s:?}");
+        assert!(used_share(&mesh) >= 0.995, "side {side}: {s:?}");
+    }
 }
 
 /// A plane whose spacing grows geometrically from `fine` at x = 0 to 10 × `fine` (density
@@ -139,4 +161,67 @@ fn a_density_gradient_of_one_to_a_hundred_meshes_without_holes() {
         "slivers: {:.2}%",
         100.0 * a.share_below(0)
     );
+}
+
+/// The lattice points (spacing `h`) on the surface of a union of boxes: in one of them, and
+/// not inside the union (some corner of the cell of half-spacing around the point is out).
+fn gridded_boxes(boxes: &[([f32; 3], [f32; 3])], h: f32) -> Vec<[f32; 3]> {
+    let in_union = |p: [f32; 3]| {
+        boxes
+            .iter()
+            .any(|(lo, hi)| (0..3).all(|i| lo[i] - 1e-4 <= p[i] && p[i] <= hi[i] + 1e-4))
+    };
+    let top = |i: usize| boxes.iter().map(|b| b.1[i]).fold(0.0f32, f32::max);
+    let steps = |i: usize| (top(i) / h).round() as usize;
+    let mut out = Vec::new();
+    for i in 0..=steps(0) {
+        for j in 0..=steps(1) {
+            for k in 0..=steps(2) {
+                let p = [i as f32 * h, j as f32 * h, k as f32 * h];
+                if !in_union(p) {
+                    continue;
+                }
+                let inside = (0..8).all(|c| {
+                    let off = |bit: usize| if c >> bit & 1 == 1 { h / 2.0 } else { -h / 2.0 };
+                    in_union([p[0] + off(0), p[1] + off(1), p[2] + off(2)])
+                });
+                if !inside {
+                    out.push(p);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Exactly gridded CAD-like parts: an L-shaped bracket (a concave 90° crease along its inner
+/// edge, concave corners where it meets the top and bottom) and a stepped block with a boss on
+/// top. They come out closed (genus 0: 2V − 4 triangles), every point used.
+#[test]
+fn exactly_gridded_parts_with_concave_creases_come_out_closed() {
+    let bracket = [
+        ([0.0, 0.0, 0.0], [10.0, 4.0, 6.0]),
+        ([0.0, 0.0, 0.0], [4.0, 10.0, 6.0]),
+    ];
+    let stepped = [
+        ([0.0, 0.0, 0.0], [12.0, 8.0, 3.0]),
+        ([0.0, 0.0, 0.0], [6.0, 8.0, 7.0]),
+        ([3.0, 2.0, 7.0], [5.0, 6.0, 9.0]),
+    ];
+    for (name, boxes) in [("bracket", &bracket[..]), ("stepped", &stepped[..])] {
+        for h in [0.5f32, 0.25] {
+            let points = gridded_boxes(boxes, h);
+            let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+            assert_clean(&points, &mesh);
+            let s = &mesh.summary;
+            assert_eq!(s.components, 1, "{name}, spacing {h}: {s:?}");
+            assert_eq!(s.boundary_loops, 0, "{name}, spacing {h}: {s:?}");
+            assert_eq!(s.unused_points, 0, "{name}, spacing {h}: {s:?}");
+            assert_eq!(
+                s.triangles,
+                2 * points.len() - 4,
+                "{name}, spacing {h}: {s:?}"
+            );
+        }
+    }
 }

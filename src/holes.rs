@@ -641,7 +641,7 @@ mod tests {
 
     /// Three faces of a regular tetrahedron leave the fourth as a 3-edge loop whose only
     /// triangle folds 109.5° against each neighbour: beyond the hole fillers' 80°, within the
-    /// crease pass's 110°, and equilateral. It closes, and the surface with it.
+    /// crease pass's 135°, and equilateral. It closes, and the surface with it.
     #[test]
     fn a_three_edge_loop_closes_across_a_crease() {
         let pos = [

@@ -263,7 +263,12 @@ fn fan_over(old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
 
 /// The checks a fan passes: the paper's fold, or the crease pass's when it is well shaped;
 /// no point guard (the fan covers what the cavity did); every new edge joins `p` to a
-/// neighbour of it (see `cavity`), within its reach.
+/// neighbour of it (see `cavity`), within its reach. No free-sector test at the rim: the
+/// sectors are measured around the rim vertices' mean normals, which a bevel under a knife
+/// edge tilts so far that a fan lying flat on the two faces falls outside them (a 60° prism
+/// edge kept ~40 of its points out); the fan covers the cavity's own footprint, whose rim it
+/// keeps, and its folds against the triangles across the rim and exact intersections are
+/// still checked.
 fn fan_limits(b: &Builder, fan: &[[u32; 3]]) -> PatchLimits {
     PatchLimits {
         cos_fold: b.rules.cos_max_normal,
@@ -272,6 +277,7 @@ fn fan_limits(b: &Builder, fan: &[[u32; 3]]) -> PatchLimits {
         guard_points: false,
         wide_guard: false,
         edge_reach: f32::INFINITY,
+        corners_in_sectors: false,
     }
     .crease_folds_if_shaped(smallest_angle(fan, b.pos))
 }

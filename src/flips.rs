@@ -175,6 +175,7 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         guard_points: false,
         wide_guard: false,
         edge_reach: FLIP_EDGE_REACH,
+        corners_in_sectors: true,
     };
     if b.patch_is_valid(&new, limits) {
         b.mesh.apply_patch(&new, b.pos);

@@ -55,6 +55,9 @@ pub(crate) struct PatchLimits {
     /// reaching of its two ends (see `within_reach`): 1 for the growth's patches, ears and glues
     /// alike, more for the hole fillers, infinite for no bound.
     pub edge_reach: f32,
+    /// Whether each corner at a front vertex must lie in that vertex's free sector (see
+    /// `corners_fit_sectors`).
+    pub corners_in_sectors: bool,
 }
 
 impl PatchLimits {
@@ -303,7 +306,7 @@ impl<'a> Builder<'a> {
             }
             let _ = i;
         }
-        if !patch.iter().all(|t| self.corners_fit_sectors(t)) {
+        if limits.corners_in_sectors && !patch.iter().all(|t| self.corners_fit_sectors(t)) {
             return false;
         }
         let folds_ok = effect.consumed.iter().all(|&(_, _, pi, old)| {
@@ -583,6 +586,7 @@ impl<'a> Builder<'a> {
             guard_points: true,
             wide_guard: false,
             edge_reach: 1.0,
+            corners_in_sectors: true,
         }
     }
 

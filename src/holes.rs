@@ -571,6 +571,7 @@ fn hole_limits() -> PatchLimits {
         guard_points: true,
         wide_guard: true,
         edge_reach: HOLE_EDGE_REACH,
+        corners_in_sectors: true,
     }
 }
 

@@ -44,6 +44,7 @@ pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
         guard_points: true,
         wide_guard: false,
         edge_reach: 1.0,
+        corners_in_sectors: true,
     };
     let pos = b.pos;
     let a = pos[p1 as usize];

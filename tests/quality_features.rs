@@ -85,12 +85,13 @@ fn a_cube_with_sharp_edges_comes_out_closed() {
         loops += s.boundary_loops;
         unused += s.unused_points;
     }
-    // Over the ten cubes (60,000 points): one small hole and five crease points left out.
+    // Over the ten cubes (60,000 points): one small hole and no point left out (five with the
+    // free-sector test on the covered points' fans, one with the crease pass's 110°).
     // Before collinear edges were told apart by the intersection test, a 3-edge hole along a
     // cube edge stayed open on most large cubes; before the covered points' cavities grew
     // across folds, a corner or edge point a bevel passed under stayed out on most.
     assert!(loops <= 1, "{loops} boundary loops over the cubes");
-    assert!(unused <= 5, "{unused} points unused over the cubes");
+    assert!(unused <= 2, "{unused} points unused over the cubes");
 }
 
 #[test]
@@ -232,4 +233,68 @@ fn exactly_gridded_parts_with_concave_creases_come_out_closed() {
             );
         }
     }
+}
+
+/// A triangular prism (an equilateral cross-section of side `side`, `height` tall, spacing 1):
+/// its three long edges are 60° knife edges (normals 120° apart), its caps meet the sides at
+/// 90°. Side faces are sampled on jittered grids, the edges exactly, the caps on a jittered
+/// triangular lattice.
+fn prism(side: usize, height: usize, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let jitter = 0.3f32;
+    let s = side as f32;
+    let corners = [[0.0f32, 0.0], [s, 0.0], [s / 2.0, s * 3f32.sqrt() / 2.0]];
+    let mut out = Vec::new();
+    for f in 0..3 {
+        let (p, q) = (corners[f], corners[(f + 1) % 3]);
+        for i in 0..side {
+            for k in 0..=height {
+                let mut t = i as f32 / s;
+                let mut z = k as f32;
+                if i > 0 {
+                    t += jitter / s * (rng.next_f32() - 0.5);
+                }
+                if k > 0 && k < height {
+                    z += jitter * (rng.next_f32() - 0.5);
+                }
+                out.push([p[0] + (q[0] - p[0]) * t, p[1] + (q[1] - p[1]) * t, z]);
+            }
+        }
+    }
+    for z in [0.0, height as f32] {
+        for i in 1..side {
+            for j in 1..side - i {
+                let u = (i as f32 + jitter * (rng.next_f32() - 0.5)) / s;
+                let v = (j as f32 + jitter * (rng.next_f32() - 0.5)) / s;
+                let [a, b, c] = corners;
+                out.push([
+                    a[0] + (b[0] - a[0]) * u + (c[0] - a[0]) * v,
+                    a[1] + (b[1] - a[1]) * u + (c[1] - a[1]) * v,
+                    z,
+                ]);
+            }
+        }
+    }
+    out
+}
+
+/// Creases sharper than 90°: a 60° knife edge needs a 120° fold, beyond the crease pass's
+/// former 110°, and the growth bevels it with chords that fold 60° against each face (the
+/// paper's limit), leaving the edge's points under them until the covered points go in.
+#[test]
+fn a_prism_with_sixty_degree_edges_comes_out_closed() {
+    let (mut loops, mut unused) = (0, 0);
+    for seed in [1, 2, 3] {
+        let points = prism(16, 20, &mut Rng(seed));
+        let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+        assert_clean(&points, &mesh);
+        let s = &mesh.summary;
+        assert_eq!(s.components, 1, "seed {seed}: {s:?}");
+        loops += s.boundary_loops;
+        unused += s.unused_points;
+    }
+    // Measured: 1 loop and 4 unused points over the three (3,654 points). The same prisms
+    // sampled by another generator kept 15 loops and 47 points out with the crease pass's
+    // former 110° and the free-sector test on the covered points' fans.
+    assert!(loops <= 1, "{loops} boundary loops over the prisms");
+    assert!(unused <= 10, "{unused} points unused over the prisms");
 }

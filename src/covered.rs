@@ -13,8 +13,8 @@
 //! with the triangle across an edge the point projects next to, where one triangle alone would
 //! leave a sliver — and the fan from the point to the cavity's rim replaces them (for a point
 //! just over one triangle: one triangle → three; over an edge: two → four; over a bevel: the
-//! bevel → the corner). The fan passes the growth's checks (topology, folds, sectors, exact
-//! intersections); it may fold as far as the crease pass lets the growth when its triangles
+//! bevel → the corner). The fan passes the growth's checks but the free sectors (topology,
+//! folds, exact intersections; see `fan_limits`); it may fold as far as the crease pass lets the growth when its triangles
 //! are as well shaped as that pass asks, else as far as the paper's rule 1 does. The cavity
 //! must be a disk that frees no vertex, and only points whose neighbour list holds every
 //! corner of it are taken, so no edge joins two layers the layer split separated.

@@ -98,17 +98,11 @@ fn standing_over(b: &Builder, p: u32, slack: f32) -> Vec<Over> {
             {
                 continue;
             }
-            let [a, c, d] = tri.map(|v| b.pos[v as usize]);
-            let normal = triangle_normal(a, c, d);
-            if normal == Vec3::ZERO {
+            let corners = tri.map(|v| b.pos[v as usize]);
+            let Some((normal, height)) = within_reach_of_plane(x, corners) else {
                 continue;
-            }
-            let height = (x - a).dot(normal).abs();
-            let longest = a.distance(c).max(c.distance(d)).max(d.distance(a));
-            if height > longest {
-                continue;
-            }
-            if let Some(bary) = barycentric(x, [a, c, d], normal, slack) {
+            };
+            if let Some(bary) = barycentric(x, corners, normal, slack) {
                 found.push((height, Over { tri: t, bary }));
             }
         }
@@ -200,7 +194,10 @@ fn widen_across_folds(b: &Builder, p: u32, cavity: &mut Vec<u32>) {
             let Some(across) = b.mesh.triangle_holding(y, x) else {
                 continue;
             };
-            if !near_the_plane_of(b, p, across) {
+            // Where `p` projects is for the folds to judge: a bevel's far triangles lie beside
+            // the corner's projection.
+            let corners = b.mesh.tris[across as usize].map(|v| b.pos[v as usize]);
+            if within_reach_of_plane(b.pos[p as usize], corners).is_none() {
                 continue;
             }
             cavity.push(across);
@@ -222,14 +219,14 @@ fn widen_across_folds(b: &Builder, p: u32, cavity: &mut Vec<u32>) {
     }
 }
 
-/// Whether `p` is within a triangle's longest edge of its plane (where it projects is for the
-/// folds to judge: a bevel's far triangles lie beside the corner's projection).
-fn near_the_plane_of(b: &Builder, p: u32, t: u32) -> bool {
-    let x = b.pos[p as usize];
-    let [a, c, d] = b.mesh.tris[t as usize].map(|v| b.pos[v as usize]);
+/// The unit normal of the triangle `t` and the height of `x` over its plane, when `x` is no
+/// higher than the triangle's longest edge (and the triangle not degenerate).
+fn within_reach_of_plane(x: Vec3, t: [Vec3; 3]) -> Option<(Vec3, f32)> {
+    let [a, c, d] = t;
     let normal = triangle_normal(a, c, d);
+    let height = (x - a).dot(normal).abs();
     let longest = a.distance(c).max(c.distance(d)).max(d.distance(a));
-    normal != Vec3::ZERO && (x - a).dot(normal).abs() <= longest
+    (normal != Vec3::ZERO && height <= longest).then_some((normal, height))
 }
 
 /// How far (in cosine) the fan from `p` over the cavity stays within the fold it may make:

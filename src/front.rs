@@ -989,9 +989,9 @@ const WEDGE_SLOPE: f32 = 0.25;
 /// otherwise the two would sandwich it, never meshed.
 struct Under {
     corners: [Vec3; 3],
-    /// Per edge (corner i to i + 1): the signed area a point must exceed to be inside it (a
-    /// rounding margin below zero).
-    inside: [f32; 3],
+    /// The rounding margin by which a point may fall outside an edge in projection (signed
+    /// area units): on an edge counts as inside.
+    margin: f32,
     /// Per edge: its length if new (the wedge's slope), else 0.
     wedge: [f32; 3],
     normal: Vec3,
@@ -1015,7 +1015,7 @@ impl Under {
         let edges = [b - a, d - b, a - d];
         Under {
             corners,
-            inside: [-margin; 3],
+            margin,
             wedge: [0, 1, 2].map(|i| {
                 if new_edges[i] {
                     WEDGE_SLOPE * edges[i].length()
@@ -1043,9 +1043,9 @@ impl Under {
         let q = x - self.normal * off;
         let e = |p: Vec3, r: Vec3| (r - p).cross(q - p).dot(self.normal);
         let h = off.abs();
-        e(a, b) > self.inside[0] - h * self.wedge[0]
-            && e(b, d) > self.inside[1] - h * self.wedge[1]
-            && e(d, a) > self.inside[2] - h * self.wedge[2]
+        e(a, b) > -self.margin - h * self.wedge[0]
+            && e(b, d) > -self.margin - h * self.wedge[1]
+            && e(d, a) > -self.margin - h * self.wedge[2]
     }
 }
 

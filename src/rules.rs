@@ -52,7 +52,8 @@ pub(crate) struct Rules {
 /// face folds by 90°, a 45° knife edge by 135°; two sheets of a thin part fold by ~180° and
 /// stay apart. (At 110°, a 60° prism edge or a pyramid's base stayed open, and so did the
 /// crumpled, undersampled spots of scans: Beethoven 19 false holes → 9 at 135°, the bunny 1 →
-/// 0, igea 134k 3 → 1, the raw scans 5593 → 4308; 150° gained little more.)
+/// 0, igea 134k 3 → 1, the raw scans 5593 → 4308; 150° gained little more and cut 4 of 10
+/// jittered cubes' corners.)
 pub(crate) const CREASE_FOLD_DEG: f32 = 135.0;
 /// Smallest angle of a triangle accepted across a crease (degrees).
 pub(crate) const CREASE_MIN_ANGLE_DEG: f32 = 25.0;

@@ -1063,8 +1063,14 @@ pub(crate) struct TinyCloud {
 impl TinyCloud {
     pub(crate) fn new(pos: &[Vec3]) -> TinyCloud {
         let n = pos.len() as u32;
+        // Every other point, nearest first (ties by index), as `knn` gives them.
         let ids = (0..n)
-            .flat_map(|i| (0..n).filter(move |&j| j != i))
+            .flat_map(|i| {
+                let mut row: Vec<u32> = (0..n).filter(|&j| j != i).collect();
+                let d = |j: u32| pos[i as usize].distance_squared(pos[j as usize]);
+                row.sort_by(|&x, &y| d(x).total_cmp(&d(y)).then(x.cmp(&y)));
+                row
+            })
             .collect();
         TinyCloud {
             pos: pos.to_vec(),

@@ -107,8 +107,8 @@ const FULL_SWEEPS: usize = 2;
 /// more; sweeping everything again would cost 1.5 s a sweep there).
 const LATE_SWEEPS: usize = 4;
 
-/// Closes the holes it can, sweep after sweep (the specks go after the first); returns how
-/// many loops were closed.
+/// Closes the holes it can, sweep after sweep (the specks go after the first), first under the
+/// covering guard, then without it; returns how many loops were closed.
 pub(crate) fn close_all(
     b: &mut Builder,
     max_edges: usize,
@@ -116,22 +116,42 @@ pub(crate) fn close_all(
 ) -> Result<usize, Error> {
     let mut closed = 0;
     let mut failed = FailedLoops::new();
-    for sweep in 0..FULL_SWEEPS + LATE_SWEEPS {
-        let late = sweep >= FULL_SWEEPS;
-        // A late sweep skips what failed in the last full sweep or a late one since.
-        if !late {
-            failed.clear();
-        }
-        let now = close_holes(b, max_edges, rep, &mut failed, late)?;
-        closed += now;
-        if sweep == 0 {
-            dissolve_specks(b, rep)?;
-        }
-        if late && now == 0 {
-            break;
+    for covering in [Covering::Refused, Covering::Allowed] {
+        // Without the guard, one full sweep: what the repairs could reach they reached.
+        let full = match covering {
+            Covering::Refused => FULL_SWEEPS,
+            Covering::Allowed => 1,
+        };
+        for i in 0..full + LATE_SWEEPS {
+            let late = i >= full;
+            // A late sweep skips what failed in the last full sweep or a late one since.
+            if !late {
+                failed.clear();
+            }
+            let now = close_holes(b, max_edges, rep, &mut failed, late, covering)?;
+            closed += now;
+            if covering == Covering::Refused && i == 0 {
+                dissolve_specks(b, rep)?;
+            }
+            if late && now == 0 {
+                break;
+            }
         }
     }
     Ok(closed)
+}
+
+/// Whether a hole's triangles may lie over free points (`Builder::covered_point`).
+#[derive(Clone, Copy, PartialEq)]
+enum Covering {
+    /// Refused: a free point near a loop is one its fillers should take in, and a repair's
+    /// regrowth may still reach it.
+    Refused,
+    /// Allowed, once the sweeps under the guard are done: the point stays free whether the hole
+    /// closes or not, and over a closed mesh `covered` may insert it. Raw bunny scans: 4316 →
+    /// 3866 loops, 7109 → 6914 unused points, 23 → 21 components (the hole stage 8.3 → 10.1 s);
+    /// igea 1M: 186 → 178 loops, 30 → 27 unused points.
+    Allowed,
 }
 
 /// Loops no filler closed, each as `front_loops` lists it (from its smallest vertex, in front
@@ -146,6 +166,7 @@ fn close_holes(
     rep: &mut Reporter,
     failed: &mut FailedLoops,
     skip_failed: bool,
+    covering: Covering,
 ) -> Result<usize, Error> {
     let mut closed = 0;
     let loops = front_loops(b);
@@ -161,9 +182,9 @@ fn close_holes(
             continue;
         }
         b.last_blocker = NONE;
-        if fill(b, &lp)
-            || widen_and_fill(b, &lp, max_edges)
-            || repair_and_fill(b, &lp, max_edges, rep)?
+        if fill(b, &lp, covering)
+            || widen_and_fill(b, &lp, max_edges, covering)
+            || repair_and_fill(b, &lp, max_edges, covering, rep)?
         {
             closed += 1;
         } else {
@@ -175,12 +196,12 @@ fn close_holes(
 
 /// The fillers in order: the fan from an enclosed point, the whole-loop triangulation, the
 /// points enclosed meshed first, ears.
-fn fill(b: &mut Builder, lp: &[u32]) -> bool {
+fn fill(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
     let free = free_neighbours(b, lp);
-    fill_around_a_point(b, lp, &free)
-        || triangulate_loop(b, lp)
-        || (lp.len() <= MAX_ENCLOSING_LOOP_EDGES && fill_around_points(b, lp, &free))
-        || close_loop(b, lp.to_vec(), false)
+    fill_around_a_point(b, lp, &free, covering)
+        || triangulate_loop(b, lp, covering)
+        || (lp.len() <= MAX_ENCLOSING_LOOP_EDGES && fill_around_points(b, lp, &free, covering))
+        || close_loop(b, lp.to_vec(), false, covering)
 }
 
 /// The points near a loop that may still be meshed: the alive neighbours of its vertices not
@@ -256,14 +277,14 @@ fn winds_around(ring: &[Vec2], q: Vec2) -> bool {
 /// them) takes them in one at a time, each time by the best-shaped triangle from a loop edge
 /// to an enclosed point that passes the hole checks, and the loop left, enclosing none, is
 /// triangulated whole. All or nothing: unless the hole closes, the triangles are taken back.
-fn fill_around_points(b: &mut Builder, lp: &[u32], free: &[u32]) -> bool {
+fn fill_around_points(b: &mut Builder, lp: &[u32], free: &[u32], covering: Covering) -> bool {
     let mut inner = enclosed_points(b, lp, free);
     if inner.is_empty() || inner.len() > MAX_ENCLOSED_POINTS {
         return false;
     }
     let blocker = b.last_blocker;
     let mut lp = lp.to_vec();
-    let limits = hole_limits();
+    let limits = hole_limits(covering);
     let first = b.mesh.tris.len();
     let mut moves: Vec<(f32, usize, usize)> = Vec::new();
     while !inner.is_empty() {
@@ -294,7 +315,8 @@ fn fill_around_points(b: &mut Builder, lp: &[u32], free: &[u32]) -> bool {
         b.add_trial_patch(&[move_at(i, j)]);
         lp.insert(i + 1, inner.remove(j));
     }
-    let closed = inner.is_empty() && (triangulate_loop(b, &lp) || close_loop(b, lp.clone(), true));
+    let closed = inner.is_empty()
+        && (triangulate_loop(b, &lp, covering) || close_loop(b, lp.clone(), true, covering));
     let added = first..b.mesh.tris.len();
     if closed {
         let tris = b.mesh.tris[added].to_vec();
@@ -320,7 +342,7 @@ const MAX_WIDENING: usize = 3;
 /// tried, longest first (a flat vertex lies against the longest edge); when none works the
 /// longest stays taken and the next depth tries again, up to `MAX_WIDENING` triangles. Nothing
 /// changes unless a filler closes the widened loop: the taken triangles are put back.
-fn widen_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize) -> bool {
+fn widen_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize, covering: Covering) -> bool {
     let mut lp = lp.to_vec();
     let mut taken: Vec<[u32; 3]> = Vec::new();
     while taken.len() < MAX_WIDENING && lp.len() < max_edges.max(3) {
@@ -335,8 +357,8 @@ fn widen_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize) -> bool {
             b.last_blocker = NONE;
             // Only the fillers that change nothing when they fail: ear clipping may stop
             // half-way.
-            if fill_around_a_point(b, &wider, &free_neighbours(b, &wider))
-                || triangulate_loop(b, &wider)
+            if fill_around_a_point(b, &wider, &free_neighbours(b, &wider), covering)
+                || triangulate_loop(b, &wider, covering)
             {
                 return true;
             }
@@ -399,6 +421,7 @@ fn repair_and_fill(
     b: &mut Builder,
     lp: &[u32],
     max_edges: usize,
+    covering: Covering,
     rep: &mut Reporter,
 ) -> Result<bool, Error> {
     let spike = SPIKE_ANGLE_DEG.to_radians();
@@ -466,7 +489,7 @@ fn repair_and_fill(
             lp.push(x);
             x = b.mesh.next[x as usize];
         }
-        if x == v && lp.len() <= max_edges && !fill(b, &lp) {
+        if x == v && lp.len() <= max_edges && !fill(b, &lp, covering) {
             all_closed = false;
         }
         if lp.len() > max_edges {
@@ -496,7 +519,7 @@ fn max_diagonal(b: &Builder, lp: &[u32]) -> f32 {
 /// shaped as the crease pass asks may fold as far as it lets the growth. Unlike ear clipping it
 /// reaches triangulations whose every first ear is a sliver (zig-zag loops with a reflex
 /// vertex, common where two parts of the front met).
-fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
+fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
     let n = lp.len();
     if n < 4 {
         return false;
@@ -531,7 +554,7 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
         let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
         if b.patch_is_valid(
             &patch,
-            hole_limits().crease_folds_if_shaped(fill.smallest_angle),
+            hole_limits(covering).crease_folds_if_shaped(fill.smallest_angle),
         ) {
             b.add_patch(&patch);
             return true;
@@ -542,14 +565,14 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32]) -> bool {
 
 /// A hole the front closed around a point it could not use (too close to an edge for rule 2)
 /// is filled by the fan from that point, which puts the point in the mesh.
-fn fill_around_a_point(b: &mut Builder, lp: &[u32], free: &[u32]) -> bool {
+fn fill_around_a_point(b: &mut Builder, lp: &[u32], free: &[u32], covering: Covering) -> bool {
     let centre = lp.iter().fold(Vec3::ZERO, |s, &v| s + b.pos[v as usize]) / lp.len() as f32;
     let mut inner: Vec<(f32, u32)> = free
         .iter()
         .map(|&x| (b.pos[x as usize].distance_squared(centre), x))
         .collect();
     inner.sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
-    let limits = hole_limits();
+    let limits = hole_limits(covering);
     for &(_, x) in inner.iter().take(3) {
         let fan: Vec<[u32; 3]> = (0..lp.len())
             .map(|i| [lp[i], lp[(i + 1) % lp.len()], x])
@@ -563,12 +586,12 @@ fn fill_around_a_point(b: &mut Builder, lp: &[u32], free: &[u32]) -> bool {
     false
 }
 
-fn hole_limits() -> PatchLimits {
+fn hole_limits(covering: Covering) -> PatchLimits {
     PatchLimits {
         cos_fold: MAX_HOLE_FOLD_DEG.to_radians().cos(),
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
-        guard_points: true,
+        guard_points: covering == Covering::Refused,
         wide_guard: true,
         edge_reach: HOLE_EDGE_REACH,
         corners_in_sectors: true,
@@ -577,7 +600,7 @@ fn hole_limits() -> PatchLimits {
 
 /// Clips the loop's ears, best-shaped first; with `trial`, adds them on trial (see
 /// `Builder::add_trial_patch`), for the caller to confirm or take back.
-fn close_loop(b: &mut Builder, mut lp: Vec<u32>, trial: bool) -> bool {
+fn close_loop(b: &mut Builder, mut lp: Vec<u32>, trial: bool, covering: Covering) -> bool {
     let add = |b: &mut Builder, t: [u32; 3]| {
         if trial {
             b.add_trial_patch(&[t]);
@@ -585,7 +608,7 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>, trial: bool) -> bool {
             b.add_patch(&[t]);
         }
     };
-    let limits = hole_limits();
+    let limits = hole_limits(covering);
     let max_angle = MAX_HOLE_ANGLE_DEG.to_radians();
     let max_edge = max_diagonal(b, &lp);
     while lp.len() >= 3 {
@@ -660,7 +683,15 @@ mod tests {
             .unwrap();
         assert_eq!(front_loops(&b), vec![vec![0, 1, 2]]);
         assert_eq!(
-            close_holes(&mut b, 24, &mut rep, &mut FailedLoops::new(), false).unwrap(),
+            close_holes(
+                &mut b,
+                24,
+                &mut rep,
+                &mut FailedLoops::new(),
+                false,
+                Covering::Refused
+            )
+            .unwrap(),
             1
         );
         assert!(front_loops(&b).is_empty());
@@ -707,12 +738,45 @@ mod tests {
         let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
         let mut rep = Reporter::new(&mut cb);
         b.insert_grown(&ring, &mut rep, 0.0).unwrap();
-        assert!(fill(&mut b, &[0, 1, 2]));
+        assert!(fill(&mut b, &[0, 1, 2], Covering::Refused));
         for p in [9, 10, 11] {
             assert!(b.mesh.in_mesh(p), "point {p} left out");
         }
         // The ring's outer boundary is all that is open.
         assert_eq!(front_loops(&b).len(), 1);
         assert!(!front_loops(&b)[0].contains(&0));
+    }
+
+    /// A unit square hole in a 3 × 3 grid over a free point a little below its centre (a
+    /// point of a second scan layer): either triangulation of the square lies over it, so under
+    /// the covering guard the whole-loop filler refuses both; allowed to cover free points, it
+    /// closes the square, and the point stays free.
+    #[test]
+    fn the_loop_filler_closes_over_a_free_point_only_when_allowed() {
+        let mut pos: Vec<Vec3> = (0..16)
+            .map(|i| Vec3::new((i % 4) as f32, (i / 4) as f32, 0.0))
+            .collect();
+        pos.push(Vec3::new(1.5, 1.5, -0.05)); // 16
+        let cloud = TinyCloud::new(&pos);
+        let mut b = cloud.builder();
+        let mut grid = Vec::new();
+        for (x, y) in (0..3u32).flat_map(|y| (0..3u32).map(move |x| (x, y))) {
+            if (x, y) != (1, 1) {
+                let a = y * 4 + x;
+                grid.push([a, a + 1, a + 5]);
+                grid.push([a, a + 5, a + 4]);
+            }
+        }
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        b.insert_grown(&grid, &mut rep, 0.0).unwrap();
+        let square = [5, 6, 10, 9];
+        assert!(front_loops(&b).contains(&square.to_vec()));
+        assert!(!triangulate_loop(&mut b, &square, Covering::Refused));
+        assert_eq!(canonical_triangles(&b.mesh).len(), 16);
+        assert!(triangulate_loop(&mut b, &square, Covering::Allowed));
+        assert!(!front_loops(&b).iter().any(|lp| lp.contains(&5)));
+        assert!(!b.mesh.in_mesh(16));
+        assert_eq!(canonical_triangles(&b.mesh).len(), 18);
     }
 }

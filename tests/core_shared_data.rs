@@ -88,12 +88,13 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// under the mesh took the horse from 16 to 15, the bunny from 6 to 5; their cavities grown
 /// across folds the horse to 10, igea to 0, the bunny to 2; the crease pass's 135° folds took
 /// the horse to 10 loops but 16 unused, igea to 1 loop, the bunny to 5, its true holes; the
-/// covered points' fans without the free-sector test the horse to 15 unused, the bunny to 1):
+/// covered points' fans without the free-sector test the horse to 15 unused, the bunny to 1;
+/// the hole sweeps allowed to close over free points last the horse to 9 loops, 12 unused):
 /// more is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
-        ("horse_48485", 10, 15),
+        ("horse_48485", 9, 12),
         ("igea_134345", 1, 0),
         // The truth's own five, the holes in its base.
         ("stanford_bunny_35947", 5, 1),

@@ -116,6 +116,26 @@ fn closed_models_keep_no_more_loops_than_measured() {
     }
 }
 
+/// The raw multi-scan bunny without denoising: ten overlapping noisy scans, where every
+/// interpolating peer breaks (CGAL's advancing front leaves 3309 holes and spans triangles out to
+/// the outliers, ball pivoting leaves bowties). lot's mesh stays clean; these are the loops and
+/// unused points measured when the hole sweeps were let close over free points (before: 4316
+/// loops, 7109 unused): more is a regression.
+#[test]
+fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
+    let Some(path) = shared_cloud("stanford_bunny_rawscans_362272") else {
+        return;
+    };
+    let (_, mesh, report) = run(&path);
+    assert!(report.boundary_loops <= 3866, "{report:?}");
+    assert!(
+        mesh.summary.unused_points <= 6914,
+        "{} points unused",
+        mesh.summary.unused_points
+    );
+    assert!(report.components <= 21, "{report:?}");
+}
+
 #[test]
 fn horse_is_one_component() {
     // A seed stuck inside a hole used to stay a one- or two-triangle speck of its own.

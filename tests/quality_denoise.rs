@@ -173,7 +173,7 @@ fn the_raw_bunny_scans_denoised_are_one_clean_layer() {
     let s = &mesh.summary;
     assert_clean(&points, &mesh);
     assert_eq!(s.components, 1, "{s:?}");
-    // CGAL's advancing front leaves 3309 holes here and lot without denoising ~7000.
+    // CGAL's advancing front leaves 3309 holes here and lot without denoising ~3900.
     assert!(s.boundary_loops < 60, "{s:?}");
     assert!(s.outliers > 0 && s.outliers < s.points / 50, "{s:?}");
     let used = count(&mesh, |p| *p == PointStatus::Used);

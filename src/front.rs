@@ -65,7 +65,16 @@ impl PatchLimits {
     /// triangles are as well shaped as that pass asks (smallest angle, in radians, at least its
     /// 25°): a patch at a sharp edge goes in with good triangles, a sliver there does not.
     pub(crate) fn crease_folds_if_shaped(self, smallest_angle: f32) -> PatchLimits {
-        if smallest_angle >= crate::rules::CREASE_MIN_ANGLE_DEG.to_radians() {
+        self.crease_folds_if_at_least(smallest_angle, crate::rules::CREASE_MIN_ANGLE_DEG)
+    }
+
+    /// `crease_folds_if_shaped` with another smallest angle (degrees) asked of the triangles.
+    pub(crate) fn crease_folds_if_at_least(
+        self,
+        smallest_angle: f32,
+        min_angle_deg: f32,
+    ) -> PatchLimits {
+        if smallest_angle >= min_angle_deg.to_radians() {
             PatchLimits {
                 cos_fold: self
                     .cos_fold

@@ -141,6 +141,14 @@ pub(crate) fn close_all(
     Ok(closed)
 }
 
+/// The smallest angle (degrees) of a whole-loop fill that may fold as far as the crease pass in
+/// the sweeps without the covering guard: a loop still open then is most often a crumpled spot
+/// (two overlapping scans, an undersampled tip) whose only fills fold 80–135° with triangles
+/// under the crease pass's 25°. At 10°, the sliver threshold of the angle figures, such a fill
+/// adds no triangle under it. Raw bunny scans 3866 → 3315 loops, horse 9 → 8, oni 8 → 6,
+/// Beethoven 15 → 14; the bunny's five true holes and the half sphere's rim stay open.
+const LAST_CREASE_MIN_ANGLE_DEG: f32 = 10.0;
+
 /// Whether a hole's triangles may lie over free points (`Builder::covered_point`).
 #[derive(Clone, Copy, PartialEq)]
 enum Covering {
@@ -533,10 +541,13 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
                 .then(|| b.mesh.normals[b.mesh.front_tri[u as usize] as usize])
         })
         .collect();
-    let attempts: [(f32, f32); 2] = [
+    let mut attempts = vec![
         (MAX_HOLE_FOLD_DEG, 0.0),
         (CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG),
     ];
+    if covering == Covering::Allowed {
+        attempts.push((CREASE_FOLD_DEG, LAST_CREASE_MIN_ANGLE_DEG));
+    }
     for (fold_deg, min_angle_deg) in attempts {
         let bounds = FillBounds {
             across: &across,
@@ -552,10 +563,14 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
             continue;
         };
         let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
-        if b.patch_is_valid(
-            &patch,
-            hole_limits(covering).crease_folds_if_shaped(fill.smallest_angle),
-        ) {
+        // A fill within the hole folds may still cross a crease with good triangles.
+        let shaped_at = if min_angle_deg > 0.0 {
+            min_angle_deg
+        } else {
+            CREASE_MIN_ANGLE_DEG
+        };
+        let limits = hole_limits(covering).crease_folds_if_at_least(fill.smallest_angle, shaped_at);
+        if b.patch_is_valid(&patch, limits) {
             b.add_patch(&patch);
             return true;
         }

@@ -524,7 +524,8 @@ fn max_diagonal(b: &Builder, lp: &[u32]) -> f32 {
 /// The best triangulation of the whole loop at once (see `loop_triangulation`): no diagonal
 /// the mesh already has, longer than `MAX_DIAGONAL_RATIO` × the mean edge or beyond the hole
 /// fillers' reach, and every fold within the hole limit; failing that, a triangulation as well
-/// shaped as the crease pass asks may fold as far as it lets the growth. Unlike ear clipping it
+/// shaped as the crease pass asks may fold as far as it lets the growth (in the sweeps without
+/// the covering guard, last, one with `LAST_CREASE_MIN_ANGLE_DEG`). Unlike ear clipping it
 /// reaches triangulations whose every first ear is a sliver (zig-zag loops with a reflex
 /// vertex, common where two parts of the front met).
 fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
@@ -541,14 +542,23 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
                 .then(|| b.mesh.normals[b.mesh.front_tri[u as usize] as usize])
         })
         .collect();
-    let mut attempts = vec![
-        (MAX_HOLE_FOLD_DEG, 0.0),
-        (CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG),
+    // Per attempt: the fold the fill is searched under, the smallest angle it must keep, and the
+    // smallest angle from which its validation lets it fold as far as the crease pass (a fill
+    // within the hole folds may still cross a crease with good triangles).
+    let attempts = [
+        (MAX_HOLE_FOLD_DEG, 0.0, CREASE_MIN_ANGLE_DEG),
+        (CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG, CREASE_MIN_ANGLE_DEG),
+        (
+            CREASE_FOLD_DEG,
+            LAST_CREASE_MIN_ANGLE_DEG,
+            LAST_CREASE_MIN_ANGLE_DEG,
+        ),
     ];
-    if covering == Covering::Allowed {
-        attempts.push((CREASE_FOLD_DEG, LAST_CREASE_MIN_ANGLE_DEG));
-    }
-    for (fold_deg, min_angle_deg) in attempts {
+    let tried = match covering {
+        Covering::Refused => 2,
+        Covering::Allowed => 3,
+    };
+    for &(fold_deg, min_angle_deg, shaped_at) in &attempts[..tried] {
         let bounds = FillBounds {
             across: &across,
             cos_fold: fold_deg.to_radians().cos(),
@@ -563,12 +573,6 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
             continue;
         };
         let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
-        // A fill within the hole folds may still cross a crease with good triangles.
-        let shaped_at = if min_angle_deg > 0.0 {
-            min_angle_deg
-        } else {
-            CREASE_MIN_ANGLE_DEG
-        };
         let limits = hole_limits(covering).crease_folds_if_at_least(fill.smallest_angle, shaped_at);
         if b.patch_is_valid(&patch, limits) {
             b.add_patch(&patch);

@@ -76,7 +76,7 @@ struct Block {
     cell: Option<[i64; 3]>,
     ids: Vec<u32>,
     pts: Vec<Vec3>,
-    dist: Vec<(f32, u32)>,
+    dist: Vec<u64>,
 }
 
 /// Per-worker state of the k-NN pass.
@@ -102,8 +102,11 @@ impl Scratch {
     }
 }
 
-fn by_distance_then_index(a: &(f32, u32), b: &(f32, u32)) -> std::cmp::Ordering {
-    a.0.total_cmp(&b.0).then(a.1.cmp(&b.1))
+/// A (distance², index) pair as one integer that orders by distance, then by index: a squared
+/// distance is never negative, and non-negative floats order as their bit patterns do. Integer
+/// keys make the selection below several times cheaper than comparing pairs.
+fn distance_key(d2: f32, j: u32) -> u64 {
+    (u64::from(d2.to_bits()) << 32) | u64::from(j)
 }
 
 /// Answers the query of point `i` from the block around its cell; false when the block cannot
@@ -135,6 +138,14 @@ fn query_in_block(grid: &Grid, positions: &[Vec3], i: u32, scratch: &mut Scratch
     if block.ids.len() <= k {
         return false;
     }
+    // Every point outside the block is at least one cell plus the distance to the nearest
+    // wall of the point's own cell away: the answer is exact when k points lie within that
+    // reach, and no point beyond it can be among them.
+    let lo = grid.cell_min(c);
+    let s = grid.cell_size();
+    let wall = (p - lo).min(lo + Vec3::splat(s) - p).min_element().max(0.0);
+    let reach = s + wall;
+    let reach2 = reach * reach;
     block.dist.clear();
     block.dist.extend(
         block
@@ -142,28 +153,22 @@ fn query_in_block(grid: &Grid, positions: &[Vec3], i: u32, scratch: &mut Scratch
             .iter()
             .zip(&block.pts)
             .filter(|&(&j, _)| j != i)
-            .map(|(&j, q)| (q.distance_squared(p), j)),
+            .map(|(&j, q)| (q.distance_squared(p), j))
+            .filter(|&(d2, _)| d2 <= reach2)
+            .map(|(d2, j)| distance_key(d2, j)),
     );
     if block.dist.len() < k {
         return false;
     }
-    block
-        .dist
-        .select_nth_unstable_by(k - 1, by_distance_then_index);
-    let kth = block.dist[k - 1].0;
-    // Every point outside the block is at least one cell plus the distance to the nearest
-    // wall of the point's own cell away.
-    let lo = grid.cell_min(c);
-    let s = grid.cell_size();
-    let wall = (p - lo).min(lo + Vec3::splat(s) - p).min_element().max(0.0);
-    let reach = s + wall;
-    if kth > reach * reach {
-        return false;
-    }
+    block.dist.select_nth_unstable(k - 1);
     let nearest = &mut block.dist[..k];
-    nearest.sort_unstable_by(by_distance_then_index);
+    nearest.sort_unstable();
     scratch.best.items.clear();
-    scratch.best.items.extend_from_slice(nearest);
+    scratch.best.items.extend(
+        nearest
+            .iter()
+            .map(|&key| (f32::from_bits((key >> 32) as u32), key as u32)),
+    );
     true
 }
 

@@ -453,8 +453,16 @@ impl<'a> Builder<'a> {
                     continue;
                 }
                 self.vstamp[w as usize] = stamp;
-                let reach = radius + self.mesh.fan_reach(w);
-                if self.pos[w as usize].distance_squared(centre) > reach * reach {
+                let (at, fan) = (self.pos[w as usize], self.mesh.fan_reach(w));
+                // The wide guard grows its ring from the triangles near the patch's bounding
+                // sphere; the plain guard needs only the fans that reach the box itself (the
+                // tighter test skips about a quarter of the fans walked).
+                let near = if wide {
+                    at.distance_squared(centre) <= (radius + fan) * (radius + fan)
+                } else {
+                    ball_meets_box(at.extend(fan), lo, hi)
+                };
+                if !near {
                     continue;
                 }
                 for tri in self.mesh.triangles_at(w) {

@@ -144,6 +144,8 @@ pub(crate) struct Builder<'a> {
     later_passes_newest_first: bool,
     scratch: Vec<(f32, u32, bool)>,
     patch_scratch: PatchScratch,
+    /// The hole fillers' loop-triangulation tables (see `FillScratch`).
+    pub(crate) fill_scratch: crate::loop_triangulation::FillScratch,
     near: Vec<u32>,
     corners: Vec<u32>,
     /// The connected components of the mesh so far (patches only ever join them).
@@ -214,6 +216,7 @@ impl<'a> Builder<'a> {
             later_passes_newest_first: false,
             scratch: Vec::new(),
             patch_scratch: PatchScratch::default(),
+            fill_scratch: Default::default(),
             near: Vec::new(),
             corners: Vec::new(),
             components: UnionFind::new(n),

@@ -12,7 +12,7 @@
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
 use crate::geometry::{min_max_angle, smallest_angle};
-use crate::loop_triangulation::{FillBounds, best_triangulation};
+use crate::loop_triangulation::{FillBounds, best_triangulation_with};
 use crate::mesh::NONE;
 use crate::progress::{Reporter, Stage};
 use crate::rules::{CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG};
@@ -529,6 +529,18 @@ fn max_diagonal(b: &Builder, lp: &[u32]) -> f32 {
 /// reaches triangulations whose every first ear is a sliver (zig-zag loops with a reflex
 /// vertex, common where two parts of the front met).
 fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
+    let mut scratch = std::mem::take(&mut b.fill_scratch);
+    let closed = triangulate_loop_with(b, lp, covering, &mut scratch);
+    b.fill_scratch = scratch;
+    closed
+}
+
+fn triangulate_loop_with(
+    b: &mut Builder,
+    lp: &[u32],
+    covering: Covering,
+    scratch: &mut crate::loop_triangulation::FillScratch,
+) -> bool {
     let n = lp.len();
     if n < 4 {
         return false;
@@ -569,7 +581,7 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
                 && b.within_reach_by(lp[i], lp[j], HOLE_EDGE_REACH)
                 && !b.mesh.edge_exists(lp[i], lp[j])
         };
-        let Some(fill) = best_triangulation(&p, &bounds, edge_ok) else {
+        let Some(fill) = best_triangulation_with(&p, &bounds, edge_ok, scratch) else {
             continue;
         };
         let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();

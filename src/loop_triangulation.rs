@@ -83,10 +83,50 @@ pub(crate) const MAX_LOOP_EDGES: usize = 64;
 /// The state is a sub-polygon i..=j *with the apex k of its triangle on the edge (i, j)*: the
 /// best triangulation of a sub-polygon on its own (the O(L³) recursion's state) may fold too
 /// far against its parent while a slightly worse one would not.
+#[cfg(test)]
 pub(crate) fn best_triangulation(
     p: &[Vec3],
     bounds: &FillBounds,
     edge_ok: impl Fn(usize, usize) -> bool,
+) -> Option<LoopFill> {
+    best_triangulation_with(p, bounds, edge_ok, &mut FillScratch::default())
+}
+
+/// The search's tables, kept by the caller from one loop to the next. The hole stage runs the
+/// search about a million times on the raw Stanford bunny scans (every loop, sweep, widening
+/// and attempt); allocating and clearing its L³ tables each time cost more than the search.
+/// Nothing in them is read before this search wrote it: an entry is read only for an apex in a
+/// `ranked` list, and the lists are cleared first.
+#[derive(Default)]
+pub(crate) struct FillScratch {
+    quality: Vec<Quality>,
+    child: Vec<(u8, u8)>,
+    normals: Vec<Vec3>,
+    ranked: Vec<Vec<u8>>,
+    /// Per i < j: whether the diagonal i–j may be made (`edge_ok`, asked once per search).
+    diagonal: Vec<bool>,
+}
+
+/// No apex below an edge of the loop itself.
+const NO_APEX: u8 = u8::MAX;
+
+/// [`best_triangulation`] on the caller's tables.
+pub(crate) fn best_triangulation_with(
+    p: &[Vec3],
+    bounds: &FillBounds,
+    edge_ok: impl Fn(usize, usize) -> bool,
+    scratch: &mut FillScratch,
+) -> Option<LoopFill> {
+    search(p, bounds, edge_ok, scratch, true)
+}
+
+/// The search, with or without the quick necessary condition first (the tests compare both).
+fn search(
+    p: &[Vec3],
+    bounds: &FillBounds,
+    edge_ok: impl Fn(usize, usize) -> bool,
+    scratch: &mut FillScratch,
+    quick_refusal: bool,
 ) -> Option<LoopFill> {
     let n = p.len();
     if !(4..=MAX_LOOP_EDGES).contains(&n) || bounds.across.len() != n {
@@ -100,12 +140,37 @@ pub(crate) fn best_triangulation(
     let at = |i: usize, j: usize, k: usize| (i * n + j) * n + k;
     // quality[at(i, j, k)]: the best triangulation of i..=j whose triangle on (i, j) is (i, k, j);
     // child[..]: the apices it chose below its edges (i, k) and (k, j).
-    let mut quality = vec![Quality::INFEASIBLE; n * n * n];
-    let mut child = vec![(usize::MAX, usize::MAX); n * n * n];
     // normals[at(i, j, k)]: the normal of the triangle (i, k, j), kept for the parents' folds.
-    let mut normals = vec![Vec3::ZERO; n * n * n];
     // ranked[i * n + j]: the feasible apices of i..=j, best first (L ≤ 64 fits a byte).
-    let mut ranked: Vec<Vec<u8>> = vec![Vec::new(); n * n];
+    let FillScratch {
+        quality,
+        child,
+        normals,
+        ranked,
+        diagonal,
+    } = scratch;
+    diagonal.clear();
+    diagonal.resize(n * n, false);
+    for i in 0..n {
+        for j in i + 2..n {
+            // The whole loop's closing edge is a loop edge, not a diagonal.
+            diagonal[i * n + j] = (i, j) != (0, n - 1) && edge_ok(i, j);
+        }
+    }
+    if quick_refusal && !every_loop_edge_has_a_triangle(p, bounds, loop_normal, diagonal) {
+        return None;
+    }
+    if quality.len() < n * n * n {
+        quality.resize(n * n * n, Quality::INFEASIBLE);
+        child.resize(n * n * n, (NO_APEX, NO_APEX));
+        normals.resize(n * n * n, Vec3::ZERO);
+    }
+    if ranked.len() < n * n {
+        ranked.resize(n * n, Vec::new());
+    }
+    for r in &mut ranked[..n * n] {
+        r.clear();
+    }
     // The best of the sub-polygon a..=c under a parent triangle with normal `t`: a loop edge
     // faces the mesh, an inner one the apex chosen below it.
     let below = |quality: &[Quality],
@@ -148,9 +213,10 @@ pub(crate) fn best_triangulation(
             let j = i + len;
             // The whole loop's closing edge is a loop edge, not a diagonal.
             let closing = i == 0 && j == n - 1;
-            if !closing && !edge_ok(i, j) {
+            if !closing && !diagonal[i * n + j] {
                 continue;
             }
+            let mut apices = std::mem::take(&mut ranked[i * n + j]);
             for k in i + 1..j {
                 // Cheapest first: both sides must have a triangulation at all.
                 let open = |a: usize, c: usize| c == a + 1 || !ranked[a * n + c].is_empty();
@@ -176,22 +242,21 @@ pub(crate) fn best_triangulation(
                 if smallest <= 0.0 || smallest < bounds.min_angle {
                     continue;
                 }
-                let (left, l) = below(&quality, &normals, &ranked, i, k, t);
-                let (right, r) = below(&quality, &normals, &ranked, k, j, t);
+                let (left, l) = below(quality, normals, ranked, i, k, t);
+                let (right, r) = below(quality, normals, ranked, k, j, t);
                 let q = left.worst(right).worst(Quality {
                     angle: smallest,
                     cos_fold: cos,
                 });
                 if left.feasible() && right.feasible() && q.cos_fold >= bounds.cos_fold {
                     quality[at(i, j, k)] = q;
-                    child[at(i, j, k)] = (l, r);
+                    // Apices are loop indices (< 64) or none.
+                    let apex = |m: usize| u8::try_from(m).unwrap_or(NO_APEX);
+                    child[at(i, j, k)] = (apex(l), apex(r));
                     normals[at(i, j, k)] = t;
+                    apices.push(k as u8);
                 }
             }
-            let mut apices: Vec<u8> = (i + 1..j)
-                .filter(|&k| quality[at(i, j, k)].feasible())
-                .map(|k| k as u8)
-                .collect();
             // Stable: equal qualities keep the order of k, as the scan over k had them.
             apices.sort_by(|&x, &y| {
                 let (qx, qy) = (quality[at(i, j, x as usize)], quality[at(i, j, y as usize)]);
@@ -206,30 +271,62 @@ pub(crate) fn best_triangulation(
             ranked[i * n + j] = apices;
         }
     }
-    let (whole, top) = (1..n - 1).map(|k| (quality[at(0, n - 1, k)], k)).fold(
-        (Quality::INFEASIBLE, usize::MAX),
-        |a, b| {
-            if b.0.better_than(a.0) { b } else { a }
-        },
-    );
-    if !whole.feasible() {
-        return None;
-    }
+    // The best apex under the closing edge, the first of its ranking (ties by the smaller apex).
+    let top = *ranked[n - 1].first()? as usize;
+    let whole = quality[at(0, n - 1, top)];
     let mut triangles = Vec::with_capacity(n - 2);
     let mut stack = vec![(0usize, n - 1, top)];
     while let Some((i, j, k)) = stack.pop() {
         triangles.push([i, k, j]);
         let (l, r) = child[at(i, j, k)];
         if k > i + 1 {
-            stack.push((i, k, l));
+            stack.push((i, k, l as usize));
         }
         if j > k + 1 {
-            stack.push((k, j, r));
+            stack.push((k, j, r as usize));
         }
     }
     Some(LoopFill {
         triangles,
         smallest_angle: whole.angle,
+    })
+}
+
+/// A necessary condition of a triangulation, checked in O(L²) before the O(L³) search: every
+/// loop edge has a triangle on it that passes the search's tests on its own (its new edges
+/// allowed, a positive and large enough smallest angle, within the fold limit of the loop's
+/// mean normal and of the mesh across the edge). Most loops the hole stage tries have no
+/// triangulation (on the raw bunny scans, 94% of a million searches), nearly always for want
+/// of a triangle at one crumpled edge, and the full search proved it slowly.
+fn every_loop_edge_has_a_triangle(
+    p: &[Vec3],
+    bounds: &FillBounds,
+    loop_normal: Vec3,
+    diagonal: &[bool],
+) -> bool {
+    let n = p.len();
+    // A side of a triangle i < k < j is a loop edge (the next vertex, or the closing edge)
+    // or a diagonal the caller allows.
+    let side = |a: usize, c: usize| c == a + 1 || (a, c) == (0, n - 1) || diagonal[a * n + c];
+    (0..n).all(|a| {
+        let (x, y) = if a == n - 1 { (0, n - 1) } else { (a, a + 1) };
+        (0..n).filter(|&k| k != x && k != y).any(|k| {
+            let mut t = [x, y, k];
+            t.sort_unstable();
+            let [i, k, j] = t;
+            if !(side(i, k) && side(k, j) && side(i, j)) {
+                return false;
+            }
+            let normal = crate::geometry::triangle_normal(p[i], p[k], p[j]);
+            if normal == Vec3::ZERO || normal.dot(loop_normal) < bounds.cos_fold {
+                return false;
+            }
+            if bounds.across[a].is_some_and(|s| normal.dot(s) < bounds.cos_fold) {
+                return false;
+            }
+            let (smallest, _) = crate::geometry::min_max_angle(p[i], p[k], p[j]);
+            smallest > 0.0 && smallest >= bounds.min_angle
+        })
     })
 }
 
@@ -382,5 +479,66 @@ mod tests {
             ..bounds
         };
         assert!(best_triangulation(&p, &loose, any_edge).is_some());
+    }
+
+    /// Random loops: a wavy ring of 4 to 20 points around +z, its height and the mesh across
+    /// each edge jittered, so that some loops have triangulations and some do not.
+    fn random_loops(count: usize) -> Vec<(Vec<Vec3>, Vec<Option<Vec3>>)> {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        (0..count)
+            .map(|_| {
+                let n = 4 + (rnd() * 17.0) as usize;
+                let wave = rnd() * 1.5;
+                let p: Vec<Vec3> = (0..n)
+                    .map(|i| {
+                        let a = std::f32::consts::TAU * (i as f32 + 0.4 * rnd()) / n as f32;
+                        let r = 1.0 + 0.5 * (rnd() - 0.5);
+                        Vec3::new(r * a.cos(), r * a.sin(), wave * (rnd() - 0.5))
+                    })
+                    .collect();
+                let across = (0..n)
+                    .map(|_| {
+                        (rnd() < 0.9)
+                            .then(|| Vec3::new(rnd() - 0.5, rnd() - 0.5, 0.3 + rnd()).normalize())
+                    })
+                    .collect();
+                (p, across)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_quick_refusal_and_reused_tables_change_no_result() {
+        let mut shared = FillScratch::default();
+        let (mut found, mut refused) = (0, 0);
+        for (p, across) in random_loops(400) {
+            for (fold_deg, min_deg) in [(80.0f32, 0.0f32), (135.0, 10.0), (60.0, 25.0)] {
+                let bounds = FillBounds {
+                    across: &across,
+                    cos_fold: fold_deg.to_radians().cos(),
+                    min_angle: min_deg.to_radians(),
+                };
+                // Some diagonals refused, as a reach bound would.
+                let edge_ok = |i: usize, j: usize| p[i].distance(p[j]) < 1.8;
+                let full = search(&p, &bounds, edge_ok, &mut FillScratch::default(), false);
+                let quick = search(&p, &bounds, edge_ok, &mut shared, true);
+                assert_eq!(full, quick, "loop of {} points", p.len());
+                match full {
+                    Some(_) => found += 1,
+                    None => refused += 1,
+                }
+            }
+        }
+        // Both outcomes are exercised.
+        assert!(
+            found > 100 && refused > 100,
+            "{found} found, {refused} refused"
+        );
     }
 }

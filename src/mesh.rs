@@ -120,8 +120,12 @@ impl Mesh {
 
     /// Whether some triangle has the edge {a, b}.
     pub(crate) fn edge_exists(&self, a: u32, b: u32) -> bool {
-        self.triangles_at(a)
-            .any(|t| self.tris[t as usize].contains(&b))
+        // A point outside the mesh has no edge, and most candidates are such points: their
+        // answer needs no walk around `a`.
+        self.in_mesh(b)
+            && self
+                .triangles_at(a)
+                .any(|t| self.tris[t as usize].contains(&b))
     }
 
     /// The vertex of the triangle that holds v→u (the front edge u→v) opposite the edge.

@@ -46,9 +46,44 @@ impl<T: PointSource + ?Sized> PointSource for &T {
 }
 
 /// The cloud as the geometry sees it: f32 coordinates relative to the centre of the bounding
-/// box, so that a scan at UTM-like offsets (5e6 m) keeps sub-millimetre resolution.
+/// box, so that a scan at UTM-like offsets (5e6 m) keeps sub-millimetre resolution, and scaled
+/// by `scale` when its size is far from 1 (see `scale_for`).
 pub(crate) struct Cloud {
     pub positions: Vec<Vec3>,
+    /// The power of two the coordinates were multiplied by (1 for most clouds).
+    pub scale: f64,
+}
+
+/// Typical offsets from the centre beyond this power of two (either way) are scaled to about 1.
+/// The geometry squares and multiplies lengths in f32: a cloud a few 1e19 units across
+/// overflows its squared distances, one whose spacing is under ~1e-10 underflows the products
+/// of its edges (every point then looked like a duplicate of every other). Within the band
+/// nothing changes, so the results of ordinary clouds stay exactly what they were; beyond it,
+/// the scale is a power of two, which changes no rounding, so a cloud meshes the same at any
+/// size.
+const UNSCALED_MAGNITUDE_LOG2: i32 = 20;
+
+/// The power of two that brings the median of the points' largest offsets from `centre` to
+/// [1, 2), if that median lies outside 2^±`UNSCALED_MAGNITUDE_LOG2`; else 1. The median, not the
+/// largest offset: a few far outliers must not shrink the bulk of the cloud into underflow.
+fn scale_for(source: &dyn PointSource, centre: [f64; 3]) -> f64 {
+    let n = source.len();
+    let mut offsets: Vec<f64> = (0..n)
+        .map(|i| {
+            let p = source.point(i);
+            (0..3).map(|a| (p[a] - centre[a]).abs()).fold(0.0, f64::max)
+        })
+        .collect();
+    let typical = *offsets.select_nth_unstable_by(n / 2, f64::total_cmp).1;
+    if !(typical > 0.0 && typical.is_finite()) {
+        return 1.0;
+    }
+    let e = typical.log2().floor() as i32;
+    if e.abs() <= UNSCALED_MAGNITUDE_LOG2 {
+        1.0
+    } else {
+        2f64.powi(-e)
+    }
 }
 
 /// Checks every coordinate is finite, then centres the cloud in f64 and stores it in f32.
@@ -88,6 +123,7 @@ pub(crate) fn load(source: &dyn PointSource) -> Result<Cloud, Error> {
     if n == 0 {
         return Ok(Cloud {
             positions: Vec::new(),
+            scale: 1.0,
         });
     }
     // The per-axis median, not the box centre: with a few far outliers the box centre lands
@@ -99,18 +135,19 @@ pub(crate) fn load(source: &dyn PointSource) -> Result<Cloud, Error> {
         let mid = n / 2;
         *c.select_nth_unstable_by(mid, f64::total_cmp).1
     });
+    let scale = scale_for(source, centre);
     let positions = (0..n)
         .into_par_iter()
         .map(|i| {
             let p = source.point(i);
             Vec3::new(
-                (p[0] - centre[0]) as f32,
-                (p[1] - centre[1]) as f32,
-                (p[2] - centre[2]) as f32,
+                ((p[0] - centre[0]) * scale) as f32,
+                ((p[1] - centre[1]) * scale) as f32,
+                ((p[2] - centre[2]) * scale) as f32,
             )
         })
         .collect();
-    Ok(Cloud { positions })
+    Ok(Cloud { positions, scale })
 }
 
 fn first_non_finite(source: &dyn PointSource) -> (usize, usize, f64) {

@@ -101,6 +101,7 @@ fn run_stages(
         .iter()
         .map(|&i| cloud.positions[i as usize])
         .collect();
+    let scale = cloud.scale;
     drop(cloud);
     let target = (params.k as f32).max(4.0);
     let mut grid = workers.run(|| Grid::build(&spread, target));
@@ -159,7 +160,7 @@ fn run_stages(
     // The intersection guard decides on the caller's own coordinates (see `Builder::exact`).
     let exact: Vec<glam::DVec3> = caller
         .iter()
-        .map(|&c| glam::DVec3::from_array(source.point(c as usize)))
+        .map(|&c| glam::DVec3::from_array(source.point(c as usize)) * scale)
         .collect();
     let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
     b.hole_edges = params.max_hole_edges;
@@ -403,7 +404,14 @@ fn count_statuses(summary: &mut Summary, status: &[PointStatus]) {
 /// Whether all live points lie on one line, up to the rounding of their own f32 coordinates
 /// (not a fraction of the extent: one far outlier must not make a sphere "collinear").
 fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
-    let live = || pos.iter().zip(alive).filter(|(_, a)| **a).map(|(p, _)| *p);
+    // In f64: a far outlier's squared distance overflows f32, and an infinite rounding bound
+    // would call any cloud collinear.
+    let live = || {
+        pos.iter()
+            .zip(alive)
+            .filter(|(_, a)| **a)
+            .map(|(p, _)| p.as_dvec3())
+    };
     let Some(p0) = live().next() else { return true };
     let p1 = live()
         .max_by(|a, b| a.distance_squared(p0).total_cmp(&b.distance_squared(p0)))
@@ -413,12 +421,10 @@ fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
     if len == 0.0 {
         return true;
     }
-    let dir = axis.as_dvec3() / len as f64;
-    let o = p0.as_dvec3();
+    let dir = axis / len;
     live().all(|p| {
-        let d = p.as_dvec3() - o;
-        let rounding =
-            16.0 * f32::EPSILON as f64 * (p.length() + p0.length()) as f64 + d.length() * 1e-6;
+        let d = p - p0;
+        let rounding = 16.0 * f32::EPSILON as f64 * (p.length() + p0.length()) + d.length() * 1e-6;
         (d - dir * d.dot(dir)).length() <= rounding
     })
 }

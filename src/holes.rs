@@ -57,7 +57,8 @@ const SPECK_TRIANGLES: usize = 2;
 /// points they held. A speck is almost always a seed that started inside a hole the fronts
 /// around it left and could grow no further: as a component of its own it counts two loops
 /// (its own and the hole's) and keeps the hole from being filled. Freed, its points are
-/// candidates again for the front edges around them. Returns how many specks were removed.
+/// candidates again for the front edges around them. A speck with no other mesh among its
+/// points' neighbours stays. Returns how many specks were removed.
 pub(crate) fn dissolve_specks(b: &mut Builder, rep: &mut Reporter) -> Result<usize, Error> {
     let mut freed: Vec<u32> = Vec::new();
     let mut dissolved = 0;
@@ -72,7 +73,17 @@ pub(crate) fn dissolve_specks(b: &mut Builder, rep: &mut Reporter) -> Result<usi
             && speck
                 .iter()
                 .all(|&t| b.mesh.tris[t as usize].iter().all(|v| lp.contains(v)));
-        if !isolated {
+        // Stuck in a hole: other mesh among its points' neighbours. A speck with none is a part
+        // of its own (a cloud of three or four points), whose points would only stay unused.
+        let surrounded = || {
+            lp.iter().any(|&v| {
+                b.nbrs
+                    .of(v)
+                    .iter()
+                    .any(|&x| !lp.contains(&x) && b.mesh.in_mesh(x))
+            })
+        };
+        if !isolated || !surrounded() {
             continue;
         }
         let mut removed = 0;

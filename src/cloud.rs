@@ -51,7 +51,25 @@ impl<T: PointSource + ?Sized> PointSource for &T {
 pub(crate) struct Cloud {
     pub positions: Vec<Vec3>,
     /// The power of two the coordinates were multiplied by (1 for most clouds).
-    pub scale: f64,
+    pub scale: Scale,
+}
+
+/// A power of two 2^e, applied as two factors 2^(e/2) and 2^(e − e/2): a factor of its own
+/// would overflow for the subnormal clouds (e up to 1074) it brings to unit size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Scale([f64; 2]);
+
+impl Scale {
+    pub(crate) const ONE: Scale = Scale([1.0, 1.0]);
+
+    fn power_of_two(e: i32) -> Scale {
+        Scale([2f64.powi(e / 2), 2f64.powi(e - e / 2)])
+    }
+
+    /// `x` × 2^e, exactly unless the result overflows or underflows.
+    pub(crate) fn apply(self, x: f64) -> f64 {
+        x * self.0[0] * self.0[1]
+    }
 }
 
 /// Typical offsets from the centre beyond this power of two (either way) are scaled to about 1.
@@ -66,7 +84,7 @@ const UNSCALED_MAGNITUDE_LOG2: i32 = 20;
 /// The power of two that brings the median of the points' largest offsets from `centre` to
 /// [1, 2), if that median lies outside 2^±`UNSCALED_MAGNITUDE_LOG2`; else 1. The median, not the
 /// largest offset: a few far outliers must not shrink the bulk of the cloud into underflow.
-fn scale_for(source: &dyn PointSource, centre: [f64; 3]) -> f64 {
+fn scale_for(source: &dyn PointSource, centre: [f64; 3]) -> Scale {
     let n = source.len();
     let mut offsets: Vec<f64> = (0..n)
         .map(|i| {
@@ -76,13 +94,13 @@ fn scale_for(source: &dyn PointSource, centre: [f64; 3]) -> f64 {
         .collect();
     let typical = *offsets.select_nth_unstable_by(n / 2, f64::total_cmp).1;
     if !(typical > 0.0 && typical.is_finite()) {
-        return 1.0;
+        return Scale::ONE;
     }
     let e = typical.log2().floor() as i32;
     if e.abs() <= UNSCALED_MAGNITUDE_LOG2 {
-        1.0
+        Scale::ONE
     } else {
-        2f64.powi(-e)
+        Scale::power_of_two(-e)
     }
 }
 
@@ -123,7 +141,7 @@ pub(crate) fn load(source: &dyn PointSource) -> Result<Cloud, Error> {
     if n == 0 {
         return Ok(Cloud {
             positions: Vec::new(),
-            scale: 1.0,
+            scale: Scale::ONE,
         });
     }
     // The per-axis median, not the box centre: with a few far outliers the box centre lands
@@ -141,9 +159,9 @@ pub(crate) fn load(source: &dyn PointSource) -> Result<Cloud, Error> {
         .map(|i| {
             let p = source.point(i);
             Vec3::new(
-                ((p[0] - centre[0]) * scale) as f32,
-                ((p[1] - centre[1]) * scale) as f32,
-                ((p[2] - centre[2]) * scale) as f32,
+                scale.apply(p[0] - centre[0]) as f32,
+                scale.apply(p[1] - centre[1]) as f32,
+                scale.apply(p[2] - centre[2]) as f32,
             )
         })
         .collect();

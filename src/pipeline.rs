@@ -160,7 +160,7 @@ fn run_stages(
     // The intersection guard decides on the caller's own coordinates (see `Builder::exact`).
     let exact: Vec<glam::DVec3> = caller
         .iter()
-        .map(|&c| glam::DVec3::from_array(source.point(c as usize)) * scale)
+        .map(|&c| glam::DVec3::from_array(source.point(c as usize).map(|x| scale.apply(x))))
         .collect();
     let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
     b.hole_edges = params.max_hole_edges;

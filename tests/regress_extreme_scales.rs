@@ -32,12 +32,21 @@ fn a_sphere_meshes_the_same_at_every_power_of_two_scale() {
         reference.triangles.len()
     );
     for e in [-1000, -300, -100, -30, 30, 100, 127, 300, 1000] {
-        let s = 2f64.powi(e);
-        let scaled: Vec<[f64; 3]> = unit.iter().map(|p| p.map(|c| c * s)).collect();
+        // In two factors: 2^-1060 alone is subnormal, and powi loses it.
+        let (s1, s2) = (2f64.powi(e / 2), 2f64.powi(e - e / 2));
+        let scaled: Vec<[f64; 3]> = unit.iter().map(|p| p.map(|c| c * s1 * s2)).collect();
         let mesh = triangulate_f64(&scaled);
         assert_eq!(mesh.triangles, reference.triangles, "scale 2^{e}");
         assert_eq!(mesh.summary.merged_duplicates, 0, "scale 2^{e}");
     }
+    // Subnormal coordinates (2^-1060: 14 bits left, a slightly different point set), whose
+    // scale back to unit size overflows as a single factor: still one closed surface.
+    let (s1, s2) = (2f64.powi(-530), 2f64.powi(-530));
+    let subnormal: Vec<[f64; 3]> = unit.iter().map(|p| p.map(|c| c * s1 * s2)).collect();
+    let mesh = triangulate_f64(&subnormal);
+    assert_eq!(mesh.summary.merged_duplicates, 0);
+    assert_eq!(mesh.summary.boundary_loops, 0);
+    assert_eq!(mesh.triangles.len(), 2 * unit.len() - 4);
 }
 
 #[test]

@@ -45,9 +45,9 @@ impl<T: PointSource + ?Sized> PointSource for &T {
     }
 }
 
-/// The cloud as the geometry sees it: f32 coordinates relative to the centre of the bounding
-/// box, so that a scan at UTM-like offsets (5e6 m) keeps sub-millimetre resolution, and scaled
-/// by `scale` when its size is far from 1 (see `scale_for`).
+/// The cloud as the geometry sees it: f32 coordinates relative to the per-axis median, so that
+/// a scan at UTM-like offsets (5e6 m) keeps sub-millimetre resolution, and scaled by `scale`
+/// when its size is far from 1 (see `scale_for`).
 pub(crate) struct Cloud {
     pub positions: Vec<Vec3>,
     /// The power of two the coordinates were multiplied by (1 for most clouds).

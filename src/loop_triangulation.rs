@@ -136,7 +136,6 @@ fn search(
     if loop_normal == Vec3::ZERO {
         return None;
     }
-    let normal = |i: usize, k: usize, j: usize| crate::geometry::triangle_normal(p[i], p[k], p[j]);
     let at = |i: usize, j: usize, k: usize| (i * n + j) * n + k;
     // quality[at(i, j, k)]: the best triangulation of i..=j whose triangle on (i, j) is (i, k, j);
     // child[..]: the apices it chose below its edges (i, k) and (k, j).
@@ -223,10 +222,9 @@ fn search(
                 if !open(i, k) || !open(k, j) {
                     continue;
                 }
-                let t = normal(i, k, j);
-                if t == Vec3::ZERO || t.dot(loop_normal) < bounds.cos_fold {
+                let Some((t, smallest)) = lone_triangle(p, bounds, loop_normal, [i, k, j]) else {
                     continue;
-                }
+                };
                 let mut cos = 1.0f32;
                 // The whole loop's top triangle also takes the closing loop edge n − 1 → 0.
                 if i == 0
@@ -236,10 +234,6 @@ fn search(
                     cos = cos.min(t.dot(s));
                 }
                 if cos < bounds.cos_fold {
-                    continue;
-                }
-                let (smallest, _) = crate::geometry::min_max_angle(p[i], p[k], p[j]);
-                if smallest <= 0.0 || smallest < bounds.min_angle {
                     continue;
                 }
                 let (left, l) = below(quality, normals, ranked, i, k, t);
@@ -317,17 +311,28 @@ fn every_loop_edge_has_a_triangle(
             if !(side(i, k) && side(k, j) && side(i, j)) {
                 return false;
             }
-            let normal = crate::geometry::triangle_normal(p[i], p[k], p[j]);
-            if normal == Vec3::ZERO || normal.dot(loop_normal) < bounds.cos_fold {
-                return false;
-            }
-            if bounds.across[a].is_some_and(|s| normal.dot(s) < bounds.cos_fold) {
-                return false;
-            }
-            let (smallest, _) = crate::geometry::min_max_angle(p[i], p[k], p[j]);
-            smallest > 0.0 && smallest >= bounds.min_angle
+            lone_triangle(p, bounds, loop_normal, [i, k, j]).is_some_and(|(normal, _)| {
+                bounds.across[a].is_none_or(|s| normal.dot(s) >= bounds.cos_fold)
+            })
         })
     })
+}
+
+/// The tests a triangle (i, k, j) of the loop passes on its own, whatever the rest of the fill:
+/// an area, a smallest angle above zero and the bound, and a normal within the fold limit of
+/// the loop's mean normal. Returns its normal and smallest angle.
+fn lone_triangle(
+    p: &[Vec3],
+    bounds: &FillBounds,
+    loop_normal: Vec3,
+    [i, k, j]: [usize; 3],
+) -> Option<(Vec3, f32)> {
+    let normal = crate::geometry::triangle_normal(p[i], p[k], p[j]);
+    if normal == Vec3::ZERO || normal.dot(loop_normal) < bounds.cos_fold {
+        return None;
+    }
+    let (smallest, _) = crate::geometry::min_max_angle(p[i], p[k], p[j]);
+    (smallest > 0.0 && smallest >= bounds.min_angle).then_some((normal, smallest))
 }
 
 /// Newell's normal of a polygon (unit, or zero when it has no area).

@@ -273,6 +273,7 @@ fn fan_limits(b: &Builder, fan: &[[u32; 3]]) -> PatchLimits {
         guard_front_points: false,
         guard_points: false,
         wide_guard: false,
+        guard_stacking: true,
         edge_reach: f32::INFINITY,
         corners_in_sectors: false,
     }

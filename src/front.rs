@@ -51,6 +51,11 @@ pub(crate) struct PatchLimits {
     /// Whether the intersection guard also looks one ring of triangles further: hole
     /// triangles span a loop, wider than the neighbourhoods of their own vertices.
     pub wide_guard: bool,
+    /// Whether a triangle stacked on a nearby one refuses the patch (see `stacking`): always,
+    /// but in the hole fillers, whose loops on a crumpled spot (overlapping scans) often can
+    /// close only over it (raw bunny scans: 3249 loops with the hole fillers unguarded, 5082
+    /// guarded).
+    pub guard_stacking: bool,
     /// How far a new edge may reach, as a multiple of the k-nearest radius of the farther-
     /// reaching of its two ends (see `within_reach`): 1 for the growth's patches, ears and glues
     /// alike, more for the hole fillers, infinite for no bound.
@@ -148,6 +153,8 @@ pub(crate) struct Builder<'a> {
     pub(crate) fill_scratch: crate::loop_triangulation::FillScratch,
     near: Vec<u32>,
     corners: Vec<u32>,
+    /// The footprints of the patch triangles the intersection guard tests (kept between calls).
+    footprints: Vec<([u32; 3], Option<crate::stacking::Footprint>)>,
     /// The connected components of the mesh so far (patches only ever join them).
     components: UnionFind,
     /// A front loop this short is a hole (the caller's `max_hole_edges`): gluing it to another
@@ -219,6 +226,7 @@ impl<'a> Builder<'a> {
             fill_scratch: Default::default(),
             near: Vec::new(),
             corners: Vec::new(),
+            footprints: Vec::new(),
             components: UnionFind::new(n),
             hole_edges: crate::Params::default().max_hole_edges,
             around_edge: (NONE, NONE),
@@ -279,7 +287,7 @@ impl<'a> Builder<'a> {
                 return false;
             }
         }
-        if self.patch_intersects(patch, limits.wide_guard) {
+        if self.patch_intersects(patch, limits.wide_guard, limits.guard_stacking) {
             self.stats.refused_intersection += 1;
             return false;
         }
@@ -406,9 +414,17 @@ impl<'a> Builder<'a> {
         true
     }
 
+    /// Whether patch triangles `a` and `b` lie over one another (see `stacking`).
+    fn stacked(&self, a: &[u32; 3], b: &[u32; 3]) -> bool {
+        crate::stacking::stacked(
+            a.map(|v| self.pos[v as usize]),
+            b.map(|v| self.pos[v as usize]),
+        )
+    }
+
     /// Tests the patch against mesh triangles incident to the mesh vertices among the
     /// neighbourhoods of its vertices.
-    fn patch_intersects(&mut self, patch: &[[u32; 3]], wide: bool) -> bool {
+    fn patch_intersects(&mut self, patch: &[[u32; 3]], wide: bool, stacking: bool) -> bool {
         // The patch against itself: a fan or a loop triangulation over a twisted loop can
         // cross itself.
         for (i, a) in patch.iter().enumerate() {
@@ -418,7 +434,9 @@ impl<'a> Builder<'a> {
                     a.map(|v| self.exact[v as usize]),
                     b.map(|v| self.exact[v as usize]),
                 );
-                if triangles_intersect_f64(pa, pb, &shared) {
+                if triangles_intersect_f64(pa, pb, &shared)
+                    || (stacking && shared.len() < 2 && self.stacked(a, b))
+                {
                     return true;
                 }
             }
@@ -494,28 +512,53 @@ impl<'a> Builder<'a> {
                 }
             }
         }
-        for &tri in &self.near {
+        let mut footprints = std::mem::take(&mut self.footprints);
+        footprints.clear();
+        if stacking {
+            footprints.extend(patch.iter().map(|t| {
+                (
+                    *t,
+                    crate::stacking::Footprint::of(t.map(|v| self.pos[v as usize])),
+                )
+            }));
+        }
+        let blocker = self.near.iter().copied().find(|&tri| {
             let other = self.mesh.tris[tri as usize];
-            let q = other.map(|v| self.pos[v as usize]);
-            let (qlo, qhi) = (q[0].min(q[1]).min(q[2]), q[0].max(q[1]).max(q[2]));
-            if qlo.cmpgt(hi).any() || qhi.cmplt(lo).any() {
-                continue;
-            }
+            // A triangle stacked on the patch need not meet it: tested before the boxes are.
             let q32 = other.map(|v| self.pos[v as usize]);
-            let q = other.map(|v| self.exact[v as usize]);
-            for t in patch {
-                let shared = crate::geometry::shared_corners(t, &other);
-                if clearly_apart(t.map(|v| self.pos[v as usize]), q32, &shared) {
-                    continue;
-                }
-                let p = t.map(|v| self.exact[v as usize]);
-                if triangles_intersect_f64(p, q, &shared) {
-                    self.last_blocker = tri;
-                    return true;
-                }
-            }
+            let stacked = footprints.iter().any(|(t, footprint)| {
+                footprint.is_some_and(|f| {
+                    crate::geometry::shared_corners(t, &other).len() < 2
+                        && f.stacks_with(q32, self.mesh.normals[tri as usize])
+                })
+            });
+            stacked || self.meets_patch(patch, tri, lo, hi)
+        });
+        self.footprints = footprints;
+        if let Some(tri) = blocker {
+            self.last_blocker = tri;
+            return true;
         }
         false
+    }
+
+    /// Whether mesh triangle `tri` meets a triangle of the patch whose box is `lo`..`hi`.
+    fn meets_patch(&self, patch: &[[u32; 3]], tri: u32, lo: Vec3, hi: Vec3) -> bool {
+        let other = self.mesh.tris[tri as usize];
+        let q32 = other.map(|v| self.pos[v as usize]);
+        let (qlo, qhi) = (
+            q32[0].min(q32[1]).min(q32[2]),
+            q32[0].max(q32[1]).max(q32[2]),
+        );
+        if qlo.cmpgt(hi).any() || qhi.cmplt(lo).any() {
+            return false;
+        }
+        let q = other.map(|v| self.exact[v as usize]);
+        patch.iter().any(|t| {
+            let shared = crate::geometry::shared_corners(t, &other);
+            !clearly_apart(t.map(|v| self.pos[v as usize]), q32, &shared)
+                && triangles_intersect_f64(t.map(|v| self.exact[v as usize]), q, &shared)
+        })
     }
 
     /// Adds a valid patch and queues the front edges around it.
@@ -605,6 +648,7 @@ impl<'a> Builder<'a> {
             guard_front_points: true,
             guard_points: true,
             wide_guard: false,
+            guard_stacking: true,
             edge_reach: 1.0,
             corners_in_sectors: true,
         }

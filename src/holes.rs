@@ -635,6 +635,7 @@ fn hole_limits(covering: Covering) -> PatchLimits {
         guard_front_points: false,
         guard_points: covering == Covering::Refused,
         wide_guard: true,
+        guard_stacking: false,
         edge_reach: HOLE_EDGE_REACH,
         corners_in_sectors: true,
     }

@@ -35,6 +35,7 @@ mod pipeline;
 mod progress;
 mod rules;
 mod seed;
+mod stacking;
 mod surface_fit;
 mod tiles;
 pub mod topology;

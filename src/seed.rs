@@ -43,6 +43,7 @@ pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
         guard_front_points: true,
         guard_points: true,
         wide_guard: false,
+        guard_stacking: true,
         edge_reach: 1.0,
         corners_in_sectors: true,
     };

@@ -90,13 +90,15 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// the horse to 10 loops but 16 unused, igea to 1 loop, the bunny to 5, its true holes; the
 /// covered points' fans without the free-sector test the horse to 15 unused, the bunny to 1;
 /// the hole sweeps allowed to close over free points last the horse to 9 loops, 12 unused;
-/// their fills folding as far as the crease pass with 10° triangles to 8 loops, 14 unused):
-/// more is a regression.
+/// their fills folding as far as the crease pass with 10° triangles to 8 loops, 14 unused;
+/// the growth refusing stacked triangles igea 1M, a random sampling, from 178 loops and 27
+/// unused to 6 and 16): more is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
         ("horse_48485", 8, 14),
         ("igea_134345", 1, 0),
+        ("igea_1M_sampled", 6, 16),
         // The truth's own five, the holes in its base.
         ("stanford_bunny_35947", 5, 1),
     ] {
@@ -121,20 +123,22 @@ fn closed_models_keep_no_more_loops_than_measured() {
 /// interpolating peer breaks (CGAL's advancing front leaves 3309 holes and spans triangles out to
 /// the outliers, ball pivoting leaves bowties). lot's mesh stays clean; these are the loops and
 /// unused points measured when the hole sweeps were let close over free points and fold as far
-/// as the crease pass with 10° triangles (before: 4316 loops, 7109 unused): more is a regression.
+/// as the crease pass with 10° triangles (before: 4316 loops, 7109 unused), then the growth
+/// refusing stacked triangles (3315 loops, 6895 unused, 21 components before): more is a
+/// regression.
 #[test]
 fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     let Some(path) = shared_cloud("stanford_bunny_rawscans_362272") else {
         return;
     };
     let (_, mesh, report) = run(&path);
-    assert!(report.boundary_loops <= 3315, "{report:?}");
+    assert!(report.boundary_loops <= 3249, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 6895,
+        mesh.summary.unused_points <= 6897,
         "{} points unused",
         mesh.summary.unused_points
     );
-    assert!(report.components <= 21, "{report:?}");
+    assert!(report.components <= 19, "{report:?}");
 }
 
 #[test]

@@ -56,3 +56,43 @@ fn a_round_cut_out_in_a_plate_stays_open() {
     assert_eq!(report.components, 1, "{report:?}");
     assert!(report.boundary_edges >= 200 + 40, "{report:?}");
 }
+
+/// `n` points at random on a tube of radius `tube` around the (2, 3) torus knot of radius 2,
+/// uniform along the knot's length and around the tube.
+fn knotted_tube(n: usize, tube: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
+    use glam::Vec3;
+    let knot = |t: f32| {
+        let r = 2.0 + (3.0 * t).cos();
+        Vec3::new(r * (2.0 * t).cos(), r * (2.0 * t).sin(), (3.0 * t).sin())
+    };
+    let speed = |t: f32| (knot(t + 1e-3) - knot(t - 1e-3)).length() / 2e-3;
+    // The knot's speed lies between 3 and 5.
+    let fastest = 5.0;
+    let mut points = Vec::with_capacity(n);
+    while points.len() < n {
+        let t = std::f32::consts::TAU * rng.next_f32();
+        if rng.next_f32() * fastest > speed(t) {
+            continue;
+        }
+        let along = (knot(t + 1e-3) - knot(t - 1e-3)).normalize();
+        let (u, v) = along.any_orthonormal_pair();
+        let phi = std::f32::consts::TAU * rng.next_f32();
+        let p = knot(t) + tube * (phi.cos() * u + phi.sin() * v);
+        points.push(p.to_array());
+    }
+    points
+}
+
+#[test]
+fn a_random_sampling_of_a_knotted_tube_comes_out_closed() {
+    // A tube about 35 spacings round, whose strands pass within a few tube radii of each
+    // other. Where fronts met on it, long chords under the curved surface and the triangles of
+    // another front over them stacked into pleats, each with two loops beside it that no
+    // filler could close: 12 loops, before the growth refused stacked triangles.
+    let points = knotted_tube(50_000, 0.12, &mut Rng(5));
+    let mesh = triangulate(&points, &Params::default()).expect("triangulates");
+    let report = assert_clean(&points, &mesh);
+    assert!(used_share(&mesh) >= 0.999, "used {}", used_share(&mesh));
+    assert_eq!(report.components, 1, "{report:?}");
+    assert!(report.boundary_loops <= 2, "{report:?}");
+}

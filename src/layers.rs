@@ -128,10 +128,15 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Vec<u
     let Some((_, first)) = tangent_plane(offsets) else {
         return Vec::new();
     };
-    if !gap_stands_out(offsets, first) {
-        return Vec::new();
-    }
     let radius = offsets.iter().map(|d| d.length()).fold(0.0, f64::max);
+    let first = if gap_stands_out(offsets, first) {
+        first
+    } else {
+        match layers_plane(offsets, first, radius) {
+            Some(normal) if gap_stands_out(offsets, normal) => normal,
+            _ => return Vec::new(),
+        }
+    };
     // Heights over the plane, split at their widest gap. The plane of the whole neighbourhood
     // tilts when the two layers' points are unevenly spread (at a sheet's corner), which smears
     // the heights; so the split is redone over the mean plane of the two groups, which is the
@@ -175,6 +180,48 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Vec<u
         &heights[..=at]
     };
     other.iter().map(|&(_, s)| members[s]).collect()
+}
+
+/// The plane of two layers whose points the neighbourhood's own plane (`first`) mixes: in a
+/// random sampling the two sides' points are spread unevenly, and the plane through all of
+/// them tilts towards the layers by up to ~15°, enough to smear their heights together (a
+/// 0.6-spacing plate: a third of its points kept the other side's neighbours, 12043 triangles
+/// bridged it). The points above `first` and those below are mostly the two layers; when their
+/// own planes are parallel, their mean normal is the layers'. `None` when the neighbourhood is
+/// too flat over `first` to hold two layers `MIN_GAP` apart, or the two halves are no layers.
+fn layers_plane(offsets: &[glam::DVec3], first: glam::DVec3, radius: f64) -> Option<glam::DVec3> {
+    let (lo, hi) = offsets
+        .iter()
+        .map(|d| d.dot(first))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), h| {
+            (lo.min(h), hi.max(h))
+        });
+    if hi - lo <= 2.0 * MIN_GAP as f64 * radius {
+        return None;
+    }
+    let centre = offsets.iter().sum::<glam::DVec3>() / offsets.len() as f64;
+    let mut above = [glam::DVec3::ZERO; MAX_MEMBERS];
+    let mut below = [glam::DVec3::ZERO; MAX_MEMBERS];
+    let (mut na, mut nb) = (0, 0);
+    for &d in offsets {
+        if (d - centre).dot(first) > 0.0 {
+            above[na] = d;
+            na += 1;
+        } else {
+            below[nb] = d;
+            nb += 1;
+        }
+    }
+    if na < MIN_LAYER || nb < MIN_LAYER {
+        return None;
+    }
+    let (_, up) = tangent_plane(&above[..na])?;
+    let (_, down) = tangent_plane(&below[..nb])?;
+    if up.dot(down).abs() < PARALLEL_COS {
+        return None;
+    }
+    let down = if up.dot(down) < 0.0 { -down } else { down };
+    Some((up + down).normalize_or(first))
 }
 
 /// The first look: whether, over the neighbourhood's own plane, the widest gap between

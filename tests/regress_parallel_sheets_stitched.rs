@@ -38,3 +38,37 @@ fn parallel_sheets_half_a_spacing_apart_are_not_stitched() {
         );
     }
 }
+
+#[test]
+fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
+    // Two 1 × 1 sheets of 20000 random points each (spacing ~0.007), 0.004 apart, as a thin
+    // plate scanned from both sides. A neighbourhood's own plane tilts towards the side whose
+    // points it happens to hold more of, which smeared the two sides' heights together: a third
+    // of the points kept the other side's neighbours, and 13% of the triangles joined the sides.
+    let mut rng = Rng(11);
+    let gap = 0.004;
+    let side = 20_000;
+    let pts: Vec<[f32; 3]> = (0..2 * side)
+        .map(|i| {
+            let z = if i < side { 0.0 } else { gap };
+            [rng.next_f32(), rng.next_f32(), z]
+        })
+        .collect();
+    let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
+    let report = lot::topology::analyze(pts.len(), &mesh.triangles);
+    assert!(report.is_clean(), "{report:?}");
+    let bridging = mesh
+        .triangles
+        .iter()
+        .filter(|t| {
+            let low = t.iter().filter(|&&i| (i as usize) < side).count();
+            low != 0 && low != 3
+        })
+        .count();
+    // What is left joins the sheets along their open rims, where a neighbourhood is half a disk.
+    assert!(
+        bridging * 100 <= mesh.triangles.len(),
+        "{bridging} of {} triangles join the sheets",
+        mesh.triangles.len()
+    );
+}

@@ -11,7 +11,8 @@
 //! [`GAP_OVER_SPREAD`] times the thicker group's spread (and not rounding: more than
 //! [`MIN_GAP`] of the neighbourhood's radius), the point's neighbours in the other group are
 //! dropped from its row, and it from theirs. Every edge of the mesh joins a point to one of its
-//! neighbours (see `front`), so none crosses the split.
+//! neighbours (see `front`), so none crosses the split. The row is then refilled to k from the
+//! point's own layer (`own_layer_row`), so that each sheet is grown from full rows.
 
 use crate::Error;
 use crate::knn::{NONE, Neighbours};
@@ -39,8 +40,9 @@ pub(crate) const MIN_LAYER: usize = 4;
 const CHUNK: usize = 1 << 14;
 
 /// Drops, from every neighbour row, the neighbours that lie on another layer than the point
-/// (both ways). Returns how many (point, neighbour) pairs were split. Runs on the caller's
-/// thread, handing each chunk of points to the workers and calling `tick` between chunks.
+/// (both ways), and refills the split rows from their own layer. Returns how many (point,
+/// neighbour) pairs were split. Runs on the caller's thread, handing each chunk of points to
+/// the workers and calling `tick` between chunks.
 pub(crate) fn split_layers(
     pos: &[Vec3],
     nbrs: &mut Neighbours,
@@ -49,31 +51,94 @@ pub(crate) fn split_layers(
     tick: &mut dyn FnMut() -> Result<(), Error>,
 ) -> Result<usize, Error> {
     let n = pos.len();
-    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    let mut splits: Vec<(u32, Split)> = Vec::new();
     for start in (0..n).step_by(CHUNK) {
         let rows: &Neighbours = nbrs;
         let end = (start + CHUNK).min(n) as u32;
-        let found: Vec<(u32, u32)> = workers.run(|| {
+        let found: Vec<(u32, Split)> = workers.run(|| {
             (start as u32..end)
                 .into_par_iter()
-                .flat_map_iter(|i| {
-                    let other = if alive[i as usize] {
-                        other_layer(pos, rows, alive, i)
-                    } else {
-                        Vec::new()
-                    };
-                    other.into_iter().flat_map(move |j| [(i, j), (j, i)])
-                })
+                .filter(|&i| alive[i as usize])
+                .filter_map(|i| other_layer(pos, rows, alive, i).map(|s| (i, s)))
                 .collect()
         });
-        pairs.extend(found);
+        splits.extend(found);
         tick()?;
     }
+    let mut pairs: Vec<(u32, u32)> = splits
+        .iter()
+        .flat_map(|(i, s)| s.other.iter().flat_map(move |&j| [(*i, j), (j, *i)]))
+        .collect();
     if pairs.is_empty() {
         return Ok(0);
     }
     workers.run(|| drop_pairs(nbrs, &mut pairs));
+    let refilled: Vec<(u32, Vec<u32>)> = workers.run(|| {
+        splits
+            .par_iter()
+            .filter(|(_, s)| s.other.len() >= REFILL_MIN_OTHER)
+            .map(|(i, s)| (*i, own_layer_row(pos, nbrs, alive, &pairs, *i, s)))
+            .collect()
+    });
+    let k = nbrs.k;
+    for (i, row) in refilled {
+        let at = i as usize * k;
+        nbrs.ids[at..at + k].fill(NONE);
+        nbrs.ids[at..at + row.len()].copy_from_slice(&row);
+    }
+    tick()?;
     Ok(pairs.len())
+}
+
+/// How many neighbours a split must have taken for the row to be refilled. Two real layers
+/// share a neighbourhood about evenly (a thin plate: ~12 of 24 on the other side); near a
+/// cube's corner, the first rows of the two side faces, one spacing above the bottom face, can
+/// pass for a layer of 4 or 5 points, and refilled rows there kept a crease open.
+const REFILL_MIN_OTHER: usize = 2 * MIN_LAYER;
+/// How much farther than its neighbourhood's radius a split point's row may be refilled from.
+const REFILL_REACH: f64 = 2.0;
+
+/// The row of split point `i` refilled to k from its own layer: the split leaves it about half
+/// its neighbours, and a front grown from half-rows leaves holes (a random sheet meshed with
+/// k = 12: 81 loops, with 24: none). The candidates are its remaining neighbours' neighbours
+/// on its side of the cut between the layers, within `REFILL_REACH` of its radius and not split
+/// from it; nearest first, ties by index, as the k-NN rows are.
+fn own_layer_row(
+    pos: &[Vec3],
+    nbrs: &Neighbours,
+    alive: &[bool],
+    pairs: &[(u32, u32)],
+    i: u32,
+    split: &Split,
+) -> Vec<u32> {
+    let p = pos[i as usize];
+    let row = nbrs.of(i);
+    let reach2 = (REFILL_REACH * split.radius).powi(2);
+    let mut found: Vec<(f32, u32)> = row
+        .iter()
+        .map(|&j| (pos[j as usize].distance_squared(p), j))
+        .collect();
+    for &j in row {
+        for &q in nbrs.of(j) {
+            if q == i || !alive[q as usize] {
+                continue;
+            }
+            let d = (pos[q as usize] - p).as_dvec3();
+            let h = d.dot(split.normal);
+            let own = if split.own_low {
+                h < split.cut
+            } else {
+                h > split.cut
+            };
+            if own && d.length_squared() <= reach2 && pairs.binary_search(&(i, q)).is_err() {
+                found.push((pos[q as usize].distance_squared(p), q));
+            }
+        }
+    }
+    found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    found.dedup_by_key(|x| x.1);
+    found.truncate(nbrs.k);
+    found.into_iter().map(|(_, q)| q).collect()
 }
 
 /// Removes every (i, j) of `pairs` from row i, keeping the rows' order.
@@ -107,8 +172,19 @@ fn drop_pairs(nbrs: &mut Neighbours, pairs: &mut Vec<(u32, u32)>) {
 /// Members of a neighbourhood: the point and its k ≤ 128 neighbours.
 const MAX_MEMBERS: usize = 129;
 
-/// The neighbours of `i` on the other layer of a two-layer neighbourhood (empty for one layer).
-fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Vec<u32> {
+/// How a point's neighbourhood splits: its neighbours on the other layer, and the plane between
+/// the layers (its normal, and the height over the point where the gap is cut), by which the
+/// row is refilled from its own layer.
+struct Split {
+    other: Vec<u32>,
+    normal: glam::DVec3,
+    cut: f64,
+    own_low: bool,
+    radius: f64,
+}
+
+/// How the neighbourhood of `i` splits into two layers (`None` for one layer).
+fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Option<Split> {
     // On the stack: this runs for every point and nearly always ends at the first look.
     let mut members = [0u32; MAX_MEMBERS];
     let mut offsets = [glam::DVec3::ZERO; MAX_MEMBERS];
@@ -122,19 +198,17 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Vec<u
         }
     }
     if m < 2 * MIN_LAYER {
-        return Vec::new();
+        return None;
     }
     let (members, offsets) = (&members[..m], &offsets[..m]);
-    let Some((_, first)) = tangent_plane(offsets) else {
-        return Vec::new();
-    };
+    let (_, first) = tangent_plane(offsets)?;
     let radius = offsets.iter().map(|d| d.length()).fold(0.0, f64::max);
     let first = if gap_stands_out(offsets, first) {
         first
     } else {
         match layers_plane(offsets, first, radius) {
             Some(normal) if gap_stands_out(offsets, normal) => normal,
-            _ => return Vec::new(),
+            _ => return None,
         }
     };
     // Heights over the plane, split at their widest gap. The plane of the whole neighbourhood
@@ -153,24 +227,22 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Vec<u
             tangent_plane(&group(0..at + 1)),
             tangent_plane(&group(at + 1..m)),
         ) else {
-            return Vec::new();
+            return None;
         };
         // Layers are parallel; the two faces of a crease are not.
         if low.dot(high).abs() < PARALLEL_COS {
-            return Vec::new();
+            return None;
         }
         let high = if low.dot(high) < 0.0 { -high } else { high };
+        split = Some((heights, at, normal));
         normal = (low + high).normalize_or(normal);
-        split = Some((heights, at));
     }
-    let Some((heights, at)) = split else {
-        return Vec::new();
-    };
+    let (heights, at, normal) = split?;
     let m = heights.len();
     let gap = heights[at + 1].0 - heights[at].0;
     let spread = (heights[at].0 - heights[0].0).max(heights[m - 1].0 - heights[at + 1].0);
     if gap <= GAP_OVER_SPREAD as f64 * spread || gap <= MIN_GAP as f64 * radius {
-        return Vec::new();
+        return None;
     }
     // Member 0 is the point itself.
     let own_low = heights[..=at].iter().any(|&(_, s)| s == 0);
@@ -179,7 +251,14 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Vec<u
     } else {
         &heights[..=at]
     };
-    other.iter().map(|&(_, s)| members[s]).collect()
+
+    Some(Split {
+        other: other.iter().map(|&(_, s)| members[s]).collect(),
+        normal,
+        cut: 0.5 * (heights[at].0 + heights[at + 1].0),
+        own_low,
+        radius,
+    })
 }
 
 /// The plane of two layers whose points the neighbourhood's own plane (`first`) mixes: in a

@@ -134,7 +134,7 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     let (_, mesh, report) = run(&path);
     assert!(report.boundary_loops <= 3249, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 6904,
+        mesh.summary.unused_points <= 6907,
         "{} points unused",
         mesh.summary.unused_points
     );

@@ -44,7 +44,9 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
     // Two 1 × 1 sheets of 20000 random points each (spacing ~0.007), 0.004 apart, as a thin
     // plate scanned from both sides. A neighbourhood's own plane tilts towards the side whose
     // points it happens to hold more of, which smeared the two sides' heights together: a third
-    // of the points kept the other side's neighbours, and 13% of the triangles joined the sides.
+    // of the points kept the other side's neighbours, and 14% of the triangles joined the sides
+    // (9888); split, each point kept about half its row, and the sheets grown from half-rows
+    // kept 271 loops, until the rows were refilled from their own sheet.
     let mut rng = Rng(11);
     let gap = 0.004;
     let side = 20_000;
@@ -71,4 +73,6 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
         "{bridging} of {} triangles join the sheets",
         mesh.triangles.len()
     );
+    // The two rims and a few holes (21 when this was written).
+    assert!(report.boundary_loops <= 30, "{report:?}");
 }

@@ -65,10 +65,13 @@ pub(crate) fn split_layers(
         splits.extend(found);
         tick()?;
     }
-    let mut pairs: Vec<(u32, u32)> = splits
-        .iter()
-        .flat_map(|(i, s)| s.other.iter().flat_map(move |&j| [(*i, j), (j, *i)]))
-        .collect();
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    for (i, split) in &splits {
+        for &j in &split.other {
+            pairs.push((*i, j));
+            pairs.push((j, *i));
+        }
+    }
     if pairs.is_empty() {
         return Ok(0);
     }

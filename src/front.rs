@@ -53,8 +53,7 @@ pub(crate) struct PatchLimits {
     pub wide_guard: bool,
     /// Whether a triangle stacked on a nearby one refuses the patch (see `stacking`): always,
     /// but in the hole fillers, whose loops on a crumpled spot (overlapping scans) often can
-    /// close only over it (raw bunny scans: 3249 loops with the hole fillers unguarded, 5082
-    /// guarded).
+    /// close only over it (guarded too: a multi-scan sphere 33 → 37 loops, igea 1M 6 → 7).
     pub guard_stacking: bool,
     /// How far a new edge may reach, as a multiple of the k-nearest radius of the farther-
     /// reaching of its two ends (see `within_reach`): 1 for the growth's patches, ears and glues
@@ -154,7 +153,7 @@ pub(crate) struct Builder<'a> {
     near: Vec<u32>,
     corners: Vec<u32>,
     /// The footprints of the patch triangles the intersection guard tests (kept between calls).
-    footprints: Vec<([u32; 3], Option<crate::stacking::Footprint>)>,
+    footprints: Vec<Option<crate::stacking::Footprint>>,
     /// The connected components of the mesh so far (patches only ever join them).
     components: UnionFind,
     /// A front loop this short is a hole (the caller's `max_hole_edges`): gluing it to another
@@ -515,18 +514,17 @@ impl<'a> Builder<'a> {
         let mut footprints = std::mem::take(&mut self.footprints);
         footprints.clear();
         if stacking {
-            footprints.extend(patch.iter().map(|t| {
-                (
-                    *t,
-                    crate::stacking::Footprint::of(t.map(|v| self.pos[v as usize])),
-                )
-            }));
+            footprints.extend(
+                patch
+                    .iter()
+                    .map(|t| crate::stacking::Footprint::of(t.map(|v| self.pos[v as usize]))),
+            );
         }
         let blocker = self.near.iter().copied().find(|&tri| {
             let other = self.mesh.tris[tri as usize];
             // A triangle stacked on the patch need not meet it: tested before the boxes are.
             let q32 = other.map(|v| self.pos[v as usize]);
-            let stacked = footprints.iter().any(|(t, footprint)| {
+            let stacked = patch.iter().zip(&footprints).any(|(t, footprint)| {
                 footprint.is_some_and(|f| {
                     crate::geometry::shared_corners(t, &other).len() < 2
                         && f.stacks_with(q32, self.mesh.normals[tri as usize])

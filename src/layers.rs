@@ -105,7 +105,8 @@ const REFILL_REACH: f64 = 2.0;
 /// its neighbours, and a front grown from half-rows leaves holes (a random sheet meshed with
 /// k = 12: 81 loops, with 24: none). The candidates are its remaining neighbours' neighbours
 /// on its side of the cut between the layers, within `REFILL_REACH` of its radius and not split
-/// from it; nearest first, ties by index, as the k-NN rows are.
+/// from it (`pairs` sorted, as `drop_pairs` leaves them); nearest first, ties by index, as the
+/// k-NN rows are.
 fn own_layer_row(
     pos: &[Vec3],
     nbrs: &Neighbours,
@@ -254,7 +255,6 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Optio
     } else {
         &heights[..=at]
     };
-
     Some(Split {
         other: other.iter().map(|&(_, s)| members[s]).collect(),
         normal,

@@ -6,7 +6,7 @@
 //! long triangle (a chord, below the surface) and the triangles of another front (on it) can
 //! cover the same spot, and the surface then runs over itself like a ramp. Each such pleat
 //! leaves a pair of small loops beside it that no filler can close, since every triangle across
-//! them meets the pleat (on a knotted tube: 12 loops, all beside one). Real surfaces do not
+//! them meets the pleat (on a knotted tube: 12 loops, each beside one). Real surfaces do not
 //! stack: two sides of a thin part face away from each other, and a crease folds by more than
 //! the facing bound. So a new triangle may not lie over or under a nearby triangle that faces
 //! within `FACING_DEG` of it and lies within `HEIGHT_RATIO` of its longest edge from its plane.
@@ -138,7 +138,7 @@ mod tests {
         // The other side of a thin part: the same spot, facing away.
         let flipped = tri([0.2, 0.2, 0.05], [0.2, 1.2, 0.05], [1.2, 0.2, 0.05]);
         assert!(!stacked(p, flipped));
-        // Another sheet, farther than half an edge.
+        // Another sheet, farther than a tenth of an edge.
         let far = tri([0.2, 0.2, 0.9], [1.2, 0.2, 0.9], [0.2, 1.2, 0.9]);
         assert!(!stacked(p, far));
         // Beside it, sharing an edge: the neighbour on a flat surface.

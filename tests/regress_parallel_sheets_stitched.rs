@@ -7,6 +7,17 @@
 mod common;
 use common::*;
 
+/// The triangles with corners on both sheets (points below `lower` are the first sheet).
+fn joining(mesh: &lot::Triangulation, lower: usize) -> Vec<&[u32; 3]> {
+    mesh.triangles
+        .iter()
+        .filter(|t| {
+            let low = t.iter().filter(|&&i| (i as usize) < lower).count();
+            low != 0 && low != 3
+        })
+        .collect()
+}
+
 #[test]
 fn parallel_sheets_half_a_spacing_apart_are_not_stitched() {
     for gap in [0.5f32, 0.3, 0.1] {
@@ -21,14 +32,7 @@ fn parallel_sheets_half_a_spacing_apart_are_not_stitched() {
         let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
         let report = lot::topology::analyze(pts.len(), &mesh.triangles);
         assert!(report.is_clean(), "{report:?}");
-        let bridging: Vec<_> = mesh
-            .triangles
-            .iter()
-            .filter(|t| {
-                let low = t.iter().filter(|&&i| (i as usize) < lower).count();
-                low != 0 && low != 3
-            })
-            .collect();
+        let bridging = joining(&mesh, lower);
         assert!(
             bridging.is_empty(),
             "gap {gap}: {} of {} triangles join the sheets, e.g. {:?}",
@@ -59,14 +63,7 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
     let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
     let report = lot::topology::analyze(pts.len(), &mesh.triangles);
     assert!(report.is_clean(), "{report:?}");
-    let bridging = mesh
-        .triangles
-        .iter()
-        .filter(|t| {
-            let low = t.iter().filter(|&&i| (i as usize) < side).count();
-            low != 0 && low != 3
-        })
-        .count();
+    let bridging = joining(&mesh, side).len();
     // What is left joins the sheets along their open rims, where a neighbourhood is half a disk.
     assert!(
         bridging * 100 <= mesh.triangles.len(),

@@ -146,7 +146,7 @@ pub(crate) struct Builder<'a> {
     /// Whether the relaxed and crease passes take the newest queued edge first (see
     /// `follow_the_front`).
     later_passes_newest_first: bool,
-    scratch: Vec<(f32, u32, bool)>,
+    scratch: Vec<(f32, u32)>,
     patch_scratch: PatchScratch,
     /// The hole fillers' loop-triangulation tables (see `FillScratch`).
     pub(crate) fill_scratch: crate::loop_triangulation::FillScratch,
@@ -738,10 +738,7 @@ impl<'a> Builder<'a> {
                 && self.within_reach(u, c)
                 && self.within_reach(v, c)
             {
-                let allowed = self
-                    .gate
-                    .is_none_or(|g| g.evaluate(pu, pv, pc, n_old).is_some());
-                cands.push((s.score, c, allowed));
+                cands.push((s.score, c));
             }
         }
         self.around_edge = (u, v);
@@ -759,8 +756,14 @@ impl<'a> Builder<'a> {
                 })
                 .unwrap_or(i);
             cands.swap(i, best);
-            let (_, c, allowed) = cands[i];
-            if !allowed {
+            let (_, c) = cands[i];
+            // Only the candidates tried are looked at under the gate: most edges take their
+            // first.
+            let pc = self.pos[c as usize];
+            if self
+                .gate
+                .is_some_and(|g| g.evaluate(pu, pv, pc, n_old).is_none())
+            {
                 break;
             }
             if let Some(patch) = self.patch_for(u, v, c, limits) {

@@ -317,11 +317,54 @@ fn gap_stands_out(offsets: &[glam::DVec3], normal: glam::DVec3) -> bool {
         *x = d.dot(normal);
     }
     let h = &mut h[..m];
+    if !may_hold_a_wide_gap(h) {
+        return false;
+    }
     h.sort_unstable_by(f64::total_cmp);
     let widest = (MIN_LAYER - 1..m - MIN_LAYER)
         .map(|g| h[g + 1] - h[g])
         .fold(0.0, f64::max);
     widest > PREFILTER_GAP * (h[m - 1] - h[0])
+}
+
+/// Buckets over the height range for `may_hold_a_wide_gap`.
+const GAP_BUCKETS: u32 = 32;
+
+/// A necessary condition for a gap wider than `PREFILTER_GAP` of the range between two
+/// consecutive heights, found without sorting them: such a gap spans more than 8 of 32 equal
+/// buckets, so 7 whole buckets in a row hold no height. A height that rounding could put in
+/// either of two buckets fills neither, so a bucket is only ever counted full when a height
+/// surely lies in it. Most neighbourhoods of one surface fill every such run, and are
+/// dismissed here instead of by a sort.
+fn may_hold_a_wide_gap(h: &[f64]) -> bool {
+    const _: () = assert!(PREFILTER_GAP * GAP_BUCKETS as f64 >= 8.0);
+    const EMPTY_RUN: u32 = 7;
+    // Far above the rounding of the scaled height (a few units in 1e-16), far below a bucket.
+    const AMBIGUOUS: f64 = 1e-9;
+    let (lo, hi) = h
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+            (lo.min(x), hi.max(x))
+        });
+    let range = hi - lo;
+    if !(range > 0.0) {
+        // All heights equal: no gap; not finite: the exact test decides.
+        return range != 0.0;
+    }
+    let scale = GAP_BUCKETS as f64 / range;
+    let mut filled = 0u32;
+    for &x in h {
+        let t = (x - lo) * scale;
+        let within = t - t.floor();
+        if (AMBIGUOUS..1.0 - AMBIGUOUS).contains(&within) && t < GAP_BUCKETS as f64 {
+            filled |= 1 << (t as u32);
+        }
+    }
+    let mut run = !filled;
+    for shift in 1..EMPTY_RUN {
+        run &= !filled >> shift;
+    }
+    run != 0
 }
 
 /// The members' heights along `normal`, sorted (with each member's index in `offsets`), and
@@ -402,6 +445,37 @@ mod tests {
         let single = grid(0.0, 0.0);
         let mut nbrs = rows(&single, 12);
         assert_eq!(split(&single, &mut nbrs, &[true; 100]), 0);
+    }
+
+    #[test]
+    fn the_bucket_prefilter_never_dismisses_a_wide_gap() {
+        // Heights with a gap just over the prefilter's share of their range, at every offset
+        // and scale: the buckets must pass each to the sort. Evenly spread heights must not.
+        let mut state = 7u64;
+        let mut unit = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for trial in 0..2000 {
+            let (offset, scale) = (unit() * 10.0 - 5.0, 10f64.powi(trial % 7 - 3));
+            let at = 0.1 + 0.5 * unit();
+            let gap = PREFILTER_GAP * (1.0 + 1e-6);
+            let mut h: Vec<f64> = (0..24)
+                .map(|_| {
+                    let x = unit() * (1.0 - gap);
+                    if x < at { x } else { x + gap }
+                })
+                .collect();
+            h.push(0.0);
+            h.push(1.0);
+            let h: Vec<f64> = h.iter().map(|x| offset + scale * x).collect();
+            assert!(may_hold_a_wide_gap(&h), "trial {trial}: {h:?}");
+        }
+        let even: Vec<f64> = (0..=64).map(|i| i as f64 / 64.0).collect();
+        assert!(!may_hold_a_wide_gap(&even));
+        assert!(!may_hold_a_wide_gap(&[2.0; 9]));
     }
 
     #[test]

@@ -36,6 +36,9 @@ pub(crate) struct Footprint {
     u: Vec3,
     v: Vec3,
     flat: [Vec2; 3],
+    /// The bounding box of `flat`.
+    flat_lo: Vec2,
+    flat_hi: Vec2,
     /// `HEIGHT_RATIO` × the longest edge.
     height: f32,
     /// `MIN_OVERLAP_RATIO` × the longest edge.
@@ -62,6 +65,8 @@ impl Footprint {
             u,
             v,
             flat,
+            flat_lo: flat[0].min(flat[1]).min(flat[2]),
+            flat_hi: flat[0].max(flat[1]).max(flat[2]),
             height: HEIGHT_RATIO * longest,
             depth: MIN_OVERLAP_RATIO * longest,
         })
@@ -82,6 +87,16 @@ impl Footprint {
             let d = x - self.origin;
             Vec2::new(d.dot(self.u), d.dot(self.v))
         });
+        // Most triangles that get this far are the patch's neighbours in its fans, beside it:
+        // disjoint boxes are disjoint triangles, which some edge's axis separates, so the
+        // separating axis test would say no.
+        let (lo, hi) = (
+            flat[0].min(flat[1]).min(flat[2]),
+            flat[0].max(flat[1]).max(flat[2]),
+        );
+        if lo.cmpgt(self.flat_hi).any() || hi.cmplt(self.flat_lo).any() {
+            return false;
+        }
         overlap_deeper_than(self.flat, flat, self.depth)
     }
 }

@@ -68,15 +68,20 @@ pub(crate) fn tangent_plane(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
     }
     let count = points.len() as f64;
     let centroid = points.iter().sum::<DVec3>() / count;
-    let mut cov = [[0f64; 3]; 3];
+    // The six distinct sums of the symmetric covariance, divided once: this runs several
+    // times per point in the layer split, and per-term divisions were most of its cost.
+    let (mut xx, mut xy, mut xz, mut yy, mut yz, mut zz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for &d in points {
         let d = d - centroid;
-        for (r, row) in cov.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v += d[r] * d[c] / count;
-            }
-        }
+        xx += d.x * d.x;
+        xy += d.x * d.y;
+        xz += d.x * d.z;
+        yy += d.y * d.y;
+        yz += d.y * d.z;
+        zz += d.z * d.z;
     }
+    let [xx, xy, xz, yy, yz, zz] = [xx, xy, xz, yy, yz, zz].map(|s| s / count);
+    let cov = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
     Some((centroid, smallest_eigenpair(cov).1))
 }
 

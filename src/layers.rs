@@ -347,9 +347,13 @@ fn may_hold_a_wide_gap(h: &[f64]) -> bool {
             (lo.min(x), hi.max(x))
         });
     let range = hi - lo;
-    if !(range > 0.0) {
-        // All heights equal: no gap; not finite: the exact test decides.
-        return range != 0.0;
+    if range == 0.0 {
+        // All heights equal: no gap.
+        return false;
+    }
+    if !range.is_finite() || range < 0.0 {
+        // Not finite: the exact test decides.
+        return true;
     }
     let scale = GAP_BUCKETS as f64 / range;
     let mut filled = 0u32;

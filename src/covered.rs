@@ -14,8 +14,8 @@
 //! leave a sliver — and the fan from the point to the cavity's rim replaces them (for a point
 //! just over one triangle: one triangle → three; over an edge: two → four; over a bevel: the
 //! bevel → the corner). The fan passes the growth's checks but the free sectors (topology,
-//! folds, exact intersections; see `fan_limits`); it may fold as far as the crease pass lets the growth when its triangles
-//! are as well shaped as that pass asks, else as far as the paper's rule 1 does. The cavity
+//! folds, exact intersections; see `fan_limits`); it may fold as far as the crease pass lets
+//! the growth when none of its triangles is a sliver, else as far as the paper's rule 1 does. The cavity
 //! must be a disk that frees no vertex, and only points whose neighbour list holds every
 //! corner of it are taken, so no edge joins two layers the layer split separated.
 //!
@@ -46,6 +46,13 @@ const INSIDE_SLACK: f32 = 0.05;
 const NEAR_SLACK: f32 = 0.2;
 /// Most triangles a cavity may have (a bevel over a corner has a handful).
 const MAX_CAVITY: usize = 8;
+/// The smallest angle (degrees) of a fan that may fold as far as the crease pass: the sliver
+/// threshold of the angle figures, as for the hole stage's last fills. A point that a noisy or
+/// overlapping scan puts a fraction of a spacing off the mesh stands steeply over it, and its
+/// fan folds 60–135° against the triangles around; asking the crease pass's 25° of it kept
+/// half of the raw bunny scans' unused points out (6907 → 3513 at 10°, Beethoven 21 → 10,
+/// fewer slivers on both). A fan with a sliver keeps the paper's fold.
+const FAN_CREASE_MIN_ANGLE_DEG: f32 = 10.0;
 
 /// A triangle a free point stands over, and the point's barycentric coordinates in it.
 struct Over {
@@ -258,7 +265,7 @@ fn fan_over(old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
     rim_edges(old).into_iter().map(|(x, y)| [x, y, p]).collect()
 }
 
-/// The checks a fan passes: the paper's fold, or the crease pass's when it is well shaped;
+/// The checks a fan passes: the paper's fold, or the crease pass's when it has no sliver;
 /// no point guard (the fan covers what the cavity did); every new edge joins `p` to a
 /// neighbour of it (see `cavity`), within its reach. No free-sector test at the rim: the
 /// sectors are measured around the rim vertices' mean normals, which a bevel under a knife
@@ -277,7 +284,7 @@ fn fan_limits(b: &Builder, fan: &[[u32; 3]]) -> PatchLimits {
         edge_reach: f32::INFINITY,
         corners_in_sectors: false,
     }
-    .crease_folds_if_shaped(smallest_angle(fan, b.pos))
+    .crease_folds_if_at_least(smallest_angle(fan, b.pos), FAN_CREASE_MIN_ANGLE_DEG)
 }
 
 /// The half-edges of `tris` whose twin is not among them: the rim of the cavity, each in the

@@ -74,8 +74,9 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
             report.boundary_loops,
             report.components
         );
+        // Issue 2's bar (Beethoven, the lowest, at 99.6%).
         assert!(
-            used_share(&mesh) >= 0.98,
+            used_share(&mesh) >= 0.99,
             "{name}: used {}",
             used_share(&mesh)
         );
@@ -92,15 +93,16 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// the hole sweeps allowed to close over free points last the horse to 9 loops, 12 unused;
 /// their fills folding as far as the crease pass with 10° triangles to 8 loops, 14 unused;
 /// the growth refusing stacked triangles igea 1M, a random sampling, from 178 loops and 27
-/// unused to 6 and 16): more is a regression.
+/// unused to 6 and 16; the covered points' fans folding as far as the crease pass unless they
+/// hold a sliver, the horse to 8 unused, igea 1M to 14, the bunny to 0): more is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
-        ("horse_48485", 8, 14),
+        ("horse_48485", 8, 8),
         ("igea_134345", 1, 0),
-        ("igea_1M_sampled", 6, 16),
+        ("igea_1M_sampled", 6, 14),
         // The truth's own five, the holes in its base.
-        ("stanford_bunny_35947", 5, 1),
+        ("stanford_bunny_35947", 5, 0),
     ] {
         let Some(path) = shared_cloud(name) else {
             continue;
@@ -125,7 +127,9 @@ fn closed_models_keep_no_more_loops_than_measured() {
 /// unused points measured when the hole sweeps were let close over free points and fold as far
 /// as the crease pass with 10° triangles (before: 4316 loops, 7109 unused), then the growth
 /// refusing stacked triangles (3315 loops, 6895 unused, 21 components before), and the layer
-/// split finding tilted two-layer neighbourhoods (6897 unused before): more is a regression.
+/// split finding tilted two-layer neighbourhoods (6897 unused before), then the covered points'
+/// fans folding as far as the crease pass unless they hold a sliver (6907 unused before: 98.1%
+/// of the points used, under issue 2's 99%): more is a regression.
 #[test]
 fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     let Some(path) = shared_cloud("stanford_bunny_rawscans_362272") else {
@@ -134,10 +138,11 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     let (_, mesh, report) = run(&path);
     assert!(report.boundary_loops <= 3249, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 6907,
+        mesh.summary.unused_points <= 3513,
         "{} points unused",
         mesh.summary.unused_points
     );
+    assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
     assert!(report.components <= 19, "{report:?}");
 }
 

@@ -1,6 +1,7 @@
 //! Issue 7's classes on generated clouds: a uniformly *random* sampling (the hardest for an
 //! advancing front: near-coincident points, obtuse Delaunay triangles) comes out nearly closed
-//! with few slivers, and a real opening in a plate stays open while the plate is meshed.
+//! with few slivers, a real opening in a plate stays open while the plate is meshed, a knotted
+//! tube comes out closed, and a misregistered multi-scan sphere uses nearly all its points.
 
 mod common;
 use common::*;
@@ -95,4 +96,48 @@ fn a_random_sampling_of_a_knotted_tube_comes_out_closed() {
     assert!(used_share(&mesh) >= 0.999, "used {}", used_share(&mesh));
     assert_eq!(report.components, 1, "{report:?}");
     assert!(report.boundary_loops <= 2, "{report:?}");
+}
+
+/// A unit sphere seen by six scans, as a raw multi-scan cloud is: each scan samples at random
+/// the part of the sphere facing it, with radial noise of a tenth of the spacing, and is
+/// misregistered by a shift of 0.3 spacing, so that where scans overlap the points form
+/// crumpled layers a fraction of a spacing apart.
+fn multi_scan_sphere(per_scan: usize, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let scans = 6;
+    let spacing = (4.0 * std::f32::consts::PI / (scans * per_scan) as f32 * 2.5).sqrt();
+    let unit = |rng: &mut Rng| {
+        let z = 2.0 * rng.next_f32() - 1.0;
+        let th = std::f32::consts::TAU * rng.next_f32();
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        glam::Vec3::new(r * th.cos(), r * th.sin(), z)
+    };
+    let mut points = Vec::new();
+    for _ in 0..scans {
+        let view = unit(rng);
+        let shift = unit(rng) * 0.3 * spacing;
+        let mut taken = 0;
+        while taken < per_scan {
+            let p = unit(rng);
+            if p.dot(view) <= 0.1 {
+                continue;
+            }
+            // The sum of four uniforms: close enough to a normal deviate of σ ≈ 0.58.
+            let noise: f32 = (0..4).map(|_| rng.next_f32() - 0.5).sum::<f32>() / 0.58;
+            points.push((p * (1.0 + 0.1 * spacing * noise) + shift).to_array());
+            taken += 1;
+        }
+    }
+    points
+}
+
+#[test]
+fn a_misregistered_multi_scan_sphere_is_meshed_from_nearly_all_its_points() {
+    let points = multi_scan_sphere(6000, &mut Rng(5));
+    let mesh = triangulate(&points, &Params::default()).expect("triangulates");
+    assert_clean(&points, &mesh);
+    // The points a scan puts a fraction of a spacing off the mesh go into it with the fans that
+    // such a crumpled surface needs (99.2%; 98.1% when those fans could fold only as the paper's
+    // rule 1 lets, unless no triangle of theirs was under 25°).
+    let used = used_share(&mesh);
+    assert!(used >= 0.99, "used {used}");
 }

@@ -486,13 +486,15 @@ impl<'a> Builder<'a> {
                     continue;
                 }
                 for tri in self.mesh.triangles_at(w) {
-                    // The wide guard's ring grows from every gathered triangle, far or not;
-                    // otherwise a triangle whose ball misses the box is dismissed here.
-                    if self.tstamp[tri as usize] != stamp
-                        && (wide || ball_meets_box(self.mesh.balls[tri as usize], lo, hi))
-                    {
+                    // Each triangle is looked at once, from the first of its corners walked
+                    // (its ball is read once, whatever the test says). The wide guard's ring
+                    // grows from every gathered triangle, far or not; otherwise a triangle
+                    // whose ball misses the box is dismissed here.
+                    if self.tstamp[tri as usize] != stamp {
                         self.tstamp[tri as usize] = stamp;
-                        self.near.push(tri);
+                        if wide || ball_meets_box(self.mesh.balls[tri as usize], lo, hi) {
+                            self.near.push(tri);
+                        }
                     }
                 }
             }

@@ -12,7 +12,9 @@
 //! [`MIN_GAP`] of the neighbourhood's radius), the point's neighbours in the other group are
 //! dropped from its row, and it from theirs. Every edge of the mesh joins a point to one of its
 //! neighbours (see `front`), so none crosses the split. The row is then refilled to k from the
-//! point's own layer (`own_layer_row`), so that each sheet is grown from full rows.
+//! point's own layer (`own_layer_row`), so that each sheet is grown from full rows. A point that
+//! holds a split point in its row from the other side of that point's cut loses it too
+//! (`across_split_neighbours`): its own row may hold too few of the other layer to show it.
 
 use crate::Error;
 use crate::knn::{NONE, Neighbours};
@@ -72,6 +74,11 @@ pub(crate) fn split_layers(
             pairs.push((j, *i));
         }
     }
+    let beyond = workers.run(|| across_split_neighbours(pos, nbrs, alive, &splits));
+    for (j, i) in beyond {
+        pairs.push((i, j));
+        pairs.push((j, i));
+    }
     if pairs.is_empty() {
         return Ok(0);
     }
@@ -91,6 +98,59 @@ pub(crate) fn split_layers(
     }
     tick()?;
     Ok(pairs.len())
+}
+
+/// The (point, split neighbour) pairs in which the point lies on the other side of its
+/// neighbour's cut without being among that neighbour's own k nearest: k-NN rows are not
+/// symmetric, and a point whose row holds only one to three points of the other layer (too few
+/// to count as one) kept them, so the growth joined the two faces of a plate 0.63 spacing thick
+/// with ~250 triangles. Its split neighbour's cut classifies it, within the refill's reach.
+fn across_split_neighbours(
+    pos: &[Vec3],
+    nbrs: &Neighbours,
+    alive: &[bool],
+    splits: &[(u32, Split)],
+) -> Vec<(u32, u32)> {
+    let mut split_at = vec![NONE; pos.len()];
+    for (s, (i, _)) in splits.iter().enumerate() {
+        split_at[*i as usize] = s as u32;
+    }
+    // Plain loops over chunks of points: a nested flat-map here once made valgrind see a
+    // conditional jump on uninitialised values (see `split_layers`'s pairs).
+    let chunks: Vec<Vec<(u32, u32)>> = (0..pos.len().div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut found = Vec::new();
+            for j in (c * CHUNK) as u32..((c + 1) * CHUNK).min(pos.len()) as u32 {
+                if !alive[j as usize] {
+                    continue;
+                }
+                for &i in nbrs.of(j) {
+                    let s = split_at[i as usize];
+                    if s == NONE {
+                        continue;
+                    }
+                    let split = &splits[s as usize].1;
+                    let d = (pos[j as usize] - pos[i as usize]).as_dvec3();
+                    let h = d.dot(split.normal);
+                    let own = if split.own_low {
+                        h < split.cut
+                    } else {
+                        h > split.cut
+                    };
+                    if !own && d.length_squared() <= (REFILL_REACH * split.radius).powi(2) {
+                        found.push((j, i));
+                    }
+                }
+            }
+            found
+        })
+        .collect();
+    let mut all = Vec::new();
+    for chunk in chunks {
+        all.extend(chunk);
+    }
+    all
 }
 
 /// How many neighbours a split must have taken for the row to be refilled. Two real layers

@@ -281,6 +281,7 @@ fn fan_limits(b: &Builder, fan: &[[u32; 3]]) -> PatchLimits {
         guard_points: false,
         wide_guard: false,
         guard_stacking: true,
+        keep_layers_apart: true,
         edge_reach: f32::INFINITY,
         corners_in_sectors: false,
     }

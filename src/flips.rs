@@ -175,6 +175,7 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         guard_points: false,
         wide_guard: false,
         guard_stacking: true,
+        keep_layers_apart: true,
         edge_reach: FLIP_EDGE_REACH,
         corners_in_sectors: true,
     };

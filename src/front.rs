@@ -55,6 +55,13 @@ pub(crate) struct PatchLimits {
     /// but in the hole fillers, whose loops on a crumpled spot (overlapping scans) often can
     /// close only over it (guarded too: a multi-scan sphere 33 → 37 loops, igea 1M 6 → 7).
     pub guard_stacking: bool,
+    /// Whether no edge may join two points the layer split put on two layers: always but in
+    /// the hole fillers. The growth's candidates come from the split rows, but a glue's ear
+    /// and a triangle's edge to the far end of its front edge join points through no row (a
+    /// plate 0.63 spacing thick: 185 → 22 triangles joining its faces, 31 → 6 loops); a hole's
+    /// loop at the bunny's base, where the surface folds back, closes only across such a pair
+    /// (guarded there too: the bunny 5 → 9 loops).
+    pub keep_layers_apart: bool,
     /// How far a new edge may reach, as a multiple of the k-nearest radius of the farther-
     /// reaching of its two ends (see `within_reach`): 1 for the growth's patches, ears and glues
     /// alike, more for the hole fillers, infinite for no bound.
@@ -165,6 +172,9 @@ pub(crate) struct Builder<'a> {
     around_edge: (u32, u32),
     around_stamp: u32,
     around: Vec<(u32, Vec3)>,
+    /// The pairs the layer split put on two layers, and the cloud index of this builder's
+    /// point 0 (a tile's builder numbers its points from the tile's start).
+    separated: Option<(&'a crate::layers::Separated, u32)>,
 }
 
 /// What a growth move adds: the triangle on the front edge, and for a glue the ear beside it.
@@ -231,7 +241,25 @@ impl<'a> Builder<'a> {
             around_edge: (NONE, NONE),
             around_stamp: 0,
             around: Vec::new(),
+            separated: None,
         }
+    }
+
+    /// No patch may join two points `separated` put on two layers; this builder's point i is
+    /// the cloud's point `first + i`.
+    pub(crate) fn keep_apart(&mut self, separated: &'a crate::layers::Separated, first: u32) {
+        self.separated = (separated.len() > 0).then_some((separated, first));
+    }
+
+    /// Whether an edge of the patch joins two points the layer split put on two layers (see
+    /// `PatchLimits::keep_layers_apart`).
+    fn joins_layers(&self, patch: &[[u32; 3]]) -> bool {
+        let Some((separated, first)) = self.separated else {
+            return false;
+        };
+        patch
+            .iter()
+            .any(|t| (0..3).any(|i| separated.apart(t[i] + first, t[(i + 1) % 3] + first)))
     }
 
     fn next_stamp(&mut self) -> u32 {
@@ -249,7 +277,8 @@ impl<'a> Builder<'a> {
     pub(crate) fn patch_is_valid(&mut self, patch: &[[u32; 3]], limits: PatchLimits) -> bool {
         self.covered_refusal = NONE;
         let mut scratch = std::mem::take(&mut self.patch_scratch);
-        let fits = self.mesh.check_patch_with(patch, &mut scratch);
+        let fits = self.mesh.check_patch_with(patch, &mut scratch)
+            && !(limits.keep_layers_apart && self.joins_layers(patch));
         let shaped = fits
             && (!limits.edge_reach.is_finite()
                 || self.edges_within_reach(patch, limits.edge_reach))
@@ -649,6 +678,7 @@ impl<'a> Builder<'a> {
             guard_points: true,
             wide_guard: false,
             guard_stacking: true,
+            keep_layers_apart: true,
             edge_reach: 1.0,
             corners_in_sectors: true,
         }

@@ -636,6 +636,7 @@ fn hole_limits(covering: Covering) -> PatchLimits {
         guard_points: covering == Covering::Refused,
         wide_guard: true,
         guard_stacking: false,
+        keep_layers_apart: false,
         edge_reach: HOLE_EDGE_REACH,
         corners_in_sectors: true,
     }

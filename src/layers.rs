@@ -41,17 +41,42 @@ pub(crate) const MIN_LAYER: usize = 4;
 /// Points looked at between two progress ticks.
 const CHUNK: usize = 1 << 14;
 
+/// The pairs of points the layer split put on two layers, kept for the moves that join points
+/// through no neighbour row (a glue's ear; a new triangle's edge to the end of its front edge
+/// whose row did not offer the candidate): the growth may not join such a pair either (see
+/// `PatchLimits::keep_layers_apart`).
+#[derive(Default)]
+pub(crate) struct Separated {
+    /// Per point: whether it is in any pair (empty when no pair is).
+    split: Vec<bool>,
+    /// Both orders of every pair, sorted.
+    pairs: Vec<(u32, u32)>,
+}
+
+impl Separated {
+    /// How many (point, neighbour) pairs, counted both ways.
+    pub(crate) fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// Whether `a` and `b` were put on two layers.
+    pub(crate) fn apart(&self, a: u32, b: u32) -> bool {
+        self.split.get(a as usize).copied().unwrap_or(false)
+            && self.pairs.binary_search(&(a, b)).is_ok()
+    }
+}
+
 /// Drops, from every neighbour row, the neighbours that lie on another layer than the point
-/// (both ways), and refills the split rows from their own layer. Returns how many (point,
-/// neighbour) pairs were split. Runs on the caller's thread, handing each chunk of points to
-/// the workers and calling `tick` between chunks.
+/// (both ways), and refills the split rows from their own layer. Returns the pairs split. Runs
+/// on the caller's thread, handing each chunk of points to the workers and calling `tick`
+/// between chunks.
 pub(crate) fn split_layers(
     pos: &[Vec3],
     nbrs: &mut Neighbours,
     alive: &[bool],
     workers: &Workers,
     tick: &mut dyn FnMut() -> Result<(), Error>,
-) -> Result<usize, Error> {
+) -> Result<Separated, Error> {
     let n = pos.len();
     let mut splits: Vec<(u32, Split)> = Vec::new();
     for start in (0..n).step_by(CHUNK) {
@@ -80,7 +105,7 @@ pub(crate) fn split_layers(
         pairs.push((j, i));
     }
     if pairs.is_empty() {
-        return Ok(0);
+        return Ok(Separated::default());
     }
     workers.run(|| drop_pairs(nbrs, &mut pairs));
     let refilled: Vec<(u32, Vec<u32>)> = workers.run(|| {
@@ -97,7 +122,11 @@ pub(crate) fn split_layers(
         nbrs.ids[at..at + row.len()].copy_from_slice(&row);
     }
     tick()?;
-    Ok(pairs.len())
+    let mut split = vec![false; n];
+    for &(i, _) in &pairs {
+        split[i as usize] = true;
+    }
+    Ok(Separated { split, pairs })
 }
 
 /// The (point, split neighbour) pairs in which the point lies on the other side of its
@@ -462,7 +491,9 @@ mod tests {
 
     fn split(pos: &[Vec3], nbrs: &mut Neighbours, alive: &[bool]) -> usize {
         let workers = Workers::new(1).unwrap();
-        split_layers(pos, nbrs, alive, &workers, &mut || Ok(())).unwrap()
+        split_layers(pos, nbrs, alive, &workers, &mut || Ok(()))
+            .unwrap()
+            .len()
     }
 
     fn rows(pos: &[Vec3], k: usize) -> Neighbours {

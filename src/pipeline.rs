@@ -153,7 +153,7 @@ fn run_stages(
     rep.force(Stage::Growth, 0.0)?;
     // Two sheets closer than the spacing share neighbourhoods: split them so that no edge
     // joins them (after denoising, which reads the layers of overlapping scans as noise).
-    crate::layers::split_layers(&pos, &mut nbrs, &alive, workers, &mut || {
+    let separated = crate::layers::split_layers(&pos, &mut nbrs, &alive, workers, &mut || {
         rep.tick(Stage::Growth, 0.0)
     })?;
     let rules = Rules::from_params(params);
@@ -163,6 +163,7 @@ fn run_stages(
         .map(|&c| glam::DVec3::from_array(source.point(c as usize).map(|x| scale.apply(x))))
         .collect();
     let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
+    b.keep_apart(&separated, 0);
     b.hole_edges = params.max_hole_edges;
     let mut seeds = 0usize;
     // The paper's single front (no re-seeding) is grown as one; otherwise the tiles first, in
@@ -175,6 +176,7 @@ fn run_stages(
                 exact: &exact,
                 nbrs: &nbrs,
                 alive: &alive,
+                separated: &separated,
             },
             params,
             workers,

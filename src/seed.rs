@@ -44,6 +44,7 @@ pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
         guard_points: true,
         wide_guard: false,
         guard_stacking: true,
+        keep_layers_apart: true,
         edge_reach: 1.0,
         corners_in_sectors: true,
     };

@@ -46,6 +46,7 @@ pub(crate) struct Points<'a> {
     pub exact: &'a [glam::DVec3],
     pub nbrs: &'a Neighbours,
     pub alive: &'a [bool],
+    pub separated: &'a crate::layers::Separated,
 }
 
 /// What the tiles grew: triangles (cloud indices) in tile order, and the seeds they used.
@@ -131,6 +132,7 @@ fn grow_tile(
         exact,
         nbrs,
         alive,
+        separated,
     } = *cloud;
     let (start, end) = (tile.start as usize, tile.end as usize);
     let k = nbrs.k;
@@ -163,6 +165,7 @@ fn grow_tile(
         Rules::from_params(params),
     );
     b.hole_edges = params.max_hole_edges;
+    b.keep_apart(separated, tile.start);
     let mut ticker = CancelFlag(cancel);
     let mut seeds = 0;
     for p1 in seed::seed_order(local_pos) {

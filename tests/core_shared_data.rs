@@ -101,8 +101,9 @@ fn closed_models_keep_no_more_loops_than_measured() {
         ("horse_48485", 8, 8),
         ("igea_134345", 1, 0),
         ("igea_1M_sampled", 6, 14),
-        // The truth's own five, the holes in its base.
-        ("stanford_bunny_35947", 5, 0),
+        // The truth's own five, the holes in its base (one point more unused since the growth
+        // keeps the layer split's pairs apart: its base folds back there).
+        ("stanford_bunny_35947", 5, 1),
     ] {
         let Some(path) = shared_cloud(name) else {
             continue;
@@ -136,9 +137,10 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
         return;
     };
     let (_, mesh, report) = run(&path);
-    assert!(report.boundary_loops <= 3249, "{report:?}");
+    // 3249 and 3513 before the growth kept the layer split's pairs apart.
+    assert!(report.boundary_loops <= 3251, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 3513,
+        mesh.summary.unused_points <= 3520,
         "{} points unused",
         mesh.summary.unused_points
     );

@@ -65,14 +65,15 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
     assert!(report.is_clean(), "{report:?}");
     // A point whose row held only one to three points of the other sheet (too few to count as
     // a layer) kept them, k-NN rows not being symmetric: 137 triangles joined the sheets, all
-    // more than 7 spacings in from the rims, until the split neighbours' cuts dropped those
-    // too (104 left: glue ears and hole fillers join front vertices by distance).
+    // more than 7 spacings in from the rims; the split neighbours' cuts dropped those pairs
+    // too (104 left), and keeping the growth from joining any split pair, whose ears and
+    // second edges join front vertices through no row, left 6.
     let bridging = joining(&mesh, side).len();
     assert!(
-        bridging <= 104,
+        bridging <= 6,
         "{bridging} of {} triangles join the sheets",
         mesh.triangles.len()
     );
-    // The two rims and a few holes (21 when this was written).
-    assert!(report.boundary_loops <= 30, "{report:?}");
+    // The two rims and a few holes (21 before the growth kept split pairs apart, 4 after).
+    assert!(report.boundary_loops <= 6, "{report:?}");
 }

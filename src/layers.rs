@@ -99,6 +99,9 @@ pub(crate) fn split_layers(
             pairs.push((j, *i));
         }
     }
+    if splits.is_empty() {
+        return Ok(Separated::default());
+    }
     let beyond = workers.run(|| across_split_neighbours(pos, nbrs, alive, &splits));
     for (j, i) in beyond {
         pairs.push((i, j));
@@ -159,15 +162,8 @@ fn across_split_neighbours(
                     if s == NONE {
                         continue;
                     }
-                    let split = &splits[s as usize].1;
                     let d = (pos[j as usize] - pos[i as usize]).as_dvec3();
-                    let h = d.dot(split.normal);
-                    let own = if split.own_low {
-                        h < split.cut
-                    } else {
-                        h > split.cut
-                    };
-                    if !own && d.length_squared() <= (REFILL_REACH * split.radius).powi(2) {
+                    if splits[s as usize].1.side_within_reach(d) == Some(false) {
                         found.push((j, i));
                     }
                 }
@@ -175,11 +171,7 @@ fn across_split_neighbours(
             found
         })
         .collect();
-    let mut all = Vec::new();
-    for chunk in chunks {
-        all.extend(chunk);
-    }
-    all
+    chunks.concat()
 }
 
 /// How many neighbours a split must have taken for the row to be refilled. Two real layers
@@ -206,7 +198,6 @@ fn own_layer_row(
 ) -> Vec<u32> {
     let p = pos[i as usize];
     let row = nbrs.of(i);
-    let reach2 = (REFILL_REACH * split.radius).powi(2);
     let mut found: Vec<(f32, u32)> = row
         .iter()
         .map(|&j| (pos[j as usize].distance_squared(p), j))
@@ -217,13 +208,7 @@ fn own_layer_row(
                 continue;
             }
             let d = (pos[q as usize] - p).as_dvec3();
-            let h = d.dot(split.normal);
-            let own = if split.own_low {
-                h < split.cut
-            } else {
-                h > split.cut
-            };
-            if own && d.length_squared() <= reach2 && pairs.binary_search(&(i, q)).is_err() {
+            if split.side_within_reach(d) == Some(true) && pairs.binary_search(&(i, q)).is_err() {
                 found.push((pos[q as usize].distance_squared(p), q));
             }
         }
@@ -274,6 +259,23 @@ struct Split {
     cut: f64,
     own_low: bool,
     radius: f64,
+}
+
+impl Split {
+    /// For a point at offset `d` from the split point: whether it lies on the split point's own
+    /// side of the cut, or `None` beyond `REFILL_REACH` of its radius, where the cut says
+    /// nothing.
+    fn side_within_reach(&self, d: glam::DVec3) -> Option<bool> {
+        if d.length_squared() > (REFILL_REACH * self.radius).powi(2) {
+            return None;
+        }
+        let h = d.dot(self.normal);
+        Some(if self.own_low {
+            h < self.cut
+        } else {
+            h > self.cut
+        })
+    }
 }
 
 /// How the neighbourhood of `i` splits into two layers (`None` for one layer).
@@ -440,7 +442,7 @@ fn may_hold_a_wide_gap(h: &[f64]) -> bool {
         // All heights equal: no gap.
         return false;
     }
-    if !range.is_finite() || range < 0.0 {
+    if !range.is_finite() {
         // Not finite: the exact test decides.
         return true;
     }

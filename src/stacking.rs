@@ -59,14 +59,15 @@ impl Footprint {
         let (u, v) = normal.any_orthonormal_pair();
         let origin = p[0];
         let flat = p.map(|x| Vec2::new((x - origin).dot(u), (x - origin).dot(v)));
+        let (flat_lo, flat_hi) = bounds(flat);
         Some(Footprint {
             origin,
             normal,
             u,
             v,
             flat,
-            flat_lo: flat[0].min(flat[1]).min(flat[2]),
-            flat_hi: flat[0].max(flat[1]).max(flat[2]),
+            flat_lo,
+            flat_hi,
             height: HEIGHT_RATIO * longest,
             depth: MIN_OVERLAP_RATIO * longest,
         })
@@ -90,15 +91,17 @@ impl Footprint {
         // Most triangles that get this far are the patch's neighbours in its fans, beside it:
         // disjoint boxes are disjoint triangles, which some edge's axis separates, so the
         // separating axis test would say no.
-        let (lo, hi) = (
-            flat[0].min(flat[1]).min(flat[2]),
-            flat[0].max(flat[1]).max(flat[2]),
-        );
+        let (lo, hi) = bounds(flat);
         if lo.cmpgt(self.flat_hi).any() || hi.cmplt(self.flat_lo).any() {
             return false;
         }
         overlap_deeper_than(self.flat, flat, self.depth)
     }
+}
+
+/// The bounding box of a plane triangle.
+fn bounds(t: [Vec2; 3]) -> (Vec2, Vec2) {
+    (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]))
 }
 
 /// Whether triangles `p` and `q` are stacked (see the module's doc); degenerate ones are not.

@@ -52,15 +52,17 @@ pub(crate) struct PatchLimits {
     /// triangles span a loop, wider than the neighbourhoods of their own vertices.
     pub wide_guard: bool,
     /// Whether a triangle stacked on a nearby one refuses the patch (see `stacking`): always,
-    /// but in the hole fillers, whose loops on a crumpled spot (overlapping scans) often can
-    /// close only over it (guarded too: a multi-scan sphere 33 → 37 loops, igea 1M 6 → 7).
+    /// but in the hole fillers' sweeps under the covering guard, whose loops on a crumpled spot
+    /// (overlapping scans) often close only over it (guarded too: a multi-scan sphere 33 → 37
+    /// loops, igea 1M 6 → 7); the later sweeps use it in place of the free sectors.
     pub guard_stacking: bool,
     /// Whether no edge may join two points the layer split put on two layers: always but in
-    /// the hole fillers. The growth's candidates come from the split rows, but a glue's ear
-    /// and a triangle's edge to the far end of its front edge join points through no row (a
-    /// plate 0.63 spacing thick: 185 → 22 triangles joining its faces, 31 → 6 loops); a hole's
-    /// loop at the bunny's base, where the surface folds back, closes only across such a pair
-    /// (guarded there too: the bunny 5 → 9 loops).
+    /// the hole fillers' sweeps under the covering guard. The growth's candidates come from
+    /// the split rows, but a glue's ear and a triangle's edge to the far end of its front edge
+    /// join points through no row (a plate 0.63 spacing thick: 185 → 22 triangles joining its
+    /// faces, 31 → 6 loops); a hole's loop at the bunny's base, where the surface folds back,
+    /// closes only across such a pair in those sweeps (guarded there too: the bunny 5 → 9
+    /// loops).
     pub keep_layers_apart: bool,
     /// How far a new edge may reach, as a multiple of the k-nearest radius of the farther-
     /// reaching of its two ends (see `within_reach`): 1 for the growth's patches, ears and glues

@@ -170,6 +170,9 @@ enum Covering {
     /// closes or not, and over a closed mesh `covered` may insert it. Raw bunny scans: 4316 →
     /// 3866 loops, 7109 → 6914 unused points, 23 → 21 components (the hole stage 8.3 → 10.1 s);
     /// igea 1M: 186 → 178 loops, 30 → 27 unused points.
+    ///
+    /// These sweeps also judge a fill by the stacking guard rather than the free sectors (see
+    /// `hole_limits`).
     Allowed,
 }
 
@@ -628,17 +631,30 @@ fn fill_around_a_point(b: &mut Builder, lp: &[u32], free: &[u32], covering: Cove
     false
 }
 
+/// The limits of a hole's triangles. Under the covering guard, each corner at a loop vertex
+/// must lie in that vertex's free sector, as in the growth. The loops still open after those
+/// sweeps are most often crumpled spots (overlapping scans, noise above the spacing), where the
+/// sectors mislead: they are measured around the vertex's mean normal, which a crumpled fan
+/// tilts, so that a well-shaped fill within the crease folds falls outside them (on a six-scan
+/// misregistered sphere, the sectors alone refused the best fill of ~1 loop in 10). There the
+/// sectors give way to the stacking guard, which catches what they are for, a triangle lying
+/// over or under a fan it does not share an edge with, and the fill keeps the layer split's
+/// pairs apart, which the bunny's fold-back base no longer needs by then. Raw bunny scans 3251
+/// → 2588 loops (CGAL's advancing front 3309), 3520 → 3382 unused points; the multi-scan
+/// sphere 1745 → 1316 (CGAL 1481); Beethoven 14 → 12, oni 6 → 5; the true holes of the bunny
+/// and the half sphere stay open.
 fn hole_limits(covering: Covering) -> PatchLimits {
+    let guarded = covering == Covering::Refused;
     PatchLimits {
         cos_fold: MAX_HOLE_FOLD_DEG.to_radians().cos(),
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
-        guard_points: covering == Covering::Refused,
+        guard_points: guarded,
         wide_guard: true,
-        guard_stacking: false,
-        keep_layers_apart: false,
+        guard_stacking: !guarded,
+        keep_layers_apart: !guarded,
         edge_reach: HOLE_EDGE_REACH,
-        corners_in_sectors: true,
+        corners_in_sectors: guarded,
     }
 }
 

@@ -94,13 +94,15 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// their fills folding as far as the crease pass with 10° triangles to 8 loops, 14 unused;
 /// the growth refusing stacked triangles igea 1M, a random sampling, from 178 loops and 27
 /// unused to 6 and 16; the covered points' fans folding as far as the crease pass unless they
-/// hold a sliver, the horse to 8 unused, igea 1M to 14, the bunny to 0): more is a regression.
+/// hold a sliver, the horse to 8 unused, igea 1M to 14, the bunny to 0; the last hole sweeps
+/// judging fills by the stacking guard rather than the free sectors igea 1M to 5 loops): more is
+/// a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
         ("horse_48485", 8, 8),
         ("igea_134345", 1, 0),
-        ("igea_1M_sampled", 6, 14),
+        ("igea_1M_sampled", 5, 14),
         // The truth's own five, the holes in its base (one point more unused since the growth
         // keeps the layer split's pairs apart: its base folds back there).
         ("stanford_bunny_35947", 5, 1),
@@ -137,15 +139,17 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
         return;
     };
     let (_, mesh, report) = run(&path);
-    // 3249 and 3513 before the growth kept the layer split's pairs apart.
-    assert!(report.boundary_loops <= 3251, "{report:?}");
+    // 3249 and 3513 before the growth kept the layer split's pairs apart; 3251, 3520 and 19
+    // components before the last hole sweeps judged fills by the stacking guard rather than
+    // the free sectors.
+    assert!(report.boundary_loops <= 2588, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 3520,
+        mesh.summary.unused_points <= 3382,
         "{} points unused",
         mesh.summary.unused_points
     );
     assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
-    assert!(report.components <= 19, "{report:?}");
+    assert!(report.components <= 15, "{report:?}");
 }
 
 #[test]

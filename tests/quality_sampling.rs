@@ -140,4 +140,9 @@ fn a_misregistered_multi_scan_sphere_is_meshed_from_nearly_all_its_points() {
     // rule 1 lets, unless no triangle of theirs was under 25°).
     let used = used_share(&mesh);
     assert!(used >= 0.99, "used {used}");
+    // Its crumpled spots leave small loops whose fills fold within the crease pass's bound but
+    // out of the free sectors of tilted fans: 201 loops, 300 when the last hole sweeps asked
+    // for the sectors rather than the stacking guard.
+    let loops = mesh.summary.boundary_loops;
+    assert!(loops <= 201, "{loops} loops");
 }

@@ -5,7 +5,10 @@
 //! both, and a triangle with two corners on one sheet and one on the other tilts only by
 //! atan(gap / spacing): every rule of the growth lets it through, and the sheets get stitched.
 //! But such a neighbourhood has a signature a single surface lacks: over its fitted plane, the
-//! heights of its points fall into two groups separated by a clear gap, each group thin. A noisy
+//! heights of its points fall into two groups separated by a clear gap, each group thin. (The
+//! plane is the neighbourhood's least-squares one; where the two layers' points are spread
+//! unevenly it tilts, and the mean plane of its two halves is tried; where the layers are as
+//! far apart as the neighbourhood is wide, the plane of the point's nearest neighbours.) A noisy
 //! single surface gives heights spread without a gap; a crease gives heights that vary
 //! continuously along the fold. When the gap between the two groups is more than
 //! [`GAP_OVER_SPREAD`] times the thicker group's spread (and not rounding: more than
@@ -19,7 +22,7 @@
 use crate::Error;
 use crate::knn::{NONE, Neighbours};
 use crate::pipeline::Workers;
-use crate::surface_fit::tangent_plane;
+use crate::surface_fit::{plane_and_spreads, tangent_plane};
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -34,6 +37,16 @@ pub(crate) const PARALLEL_COS: f64 = 0.94;
 /// Over the first plane, a gap below this share of the height range dismisses the
 /// neighbourhood at once (a split needs the gap to be 3/5 of the range over the layers' plane).
 const PREFILTER_GAP: f64 = 0.25;
+/// A neighbourhood whose least spread is more than this share of the next one is thick enough
+/// for its least-spread axis to miss two layers' normal (see `other_layer`). A surface's
+/// neighbourhood is far flatter, unless curved or noisy on its own scale; a plate two spacings
+/// thick gives 0.3–0.6.
+const THICK_SPREAD: f64 = 0.1;
+/// How many of a thick neighbourhood's members, nearest first (the point itself included),
+/// give the plane tried last: the nearest lie on the point's own layer when the layers are
+/// farther apart than the first few neighbours (on a plate two spacings thick, eight reach 1.6
+/// spacings).
+const NEAR_MEMBERS: usize = 2 * MIN_LAYER;
 /// Each group must hold at least this many points: a lone point off the surface is noise or
 /// an outlier, not a layer.
 pub(crate) const MIN_LAYER: usize = 4;
@@ -296,15 +309,27 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Optio
         return None;
     }
     let (members, offsets) = (&members[..m], &offsets[..m]);
-    let (_, first) = tangent_plane(offsets)?;
+    let (first, spreads) = plane_and_spreads(offsets)?;
     let radius = offsets.iter().map(|d| d.length()).fold(0.0, f64::max);
     let first = if gap_stands_out(offsets, first) {
         first
-    } else {
-        match layers_plane(offsets, first, radius) {
-            Some(normal) if gap_stands_out(offsets, normal) => normal,
-            _ => return None,
+    } else if let Some(normal) =
+        layers_plane(offsets, first, radius).filter(|&n| gap_stands_out(offsets, n))
+    {
+        normal
+    } else if spreads[0] > THICK_SPREAD * spreads[1] {
+        // Layers about as far apart as the neighbourhood is wide (a plate two spacings thick):
+        // the spread across them is no longer clearly the least, and the least-spread axis
+        // tilts across them wherever one side's points sit off-centre, so that over it the
+        // heights show no gap (a 60 × 40 plate: 413 triangles joined its faces through it). The
+        // plane of the nearest members is the point's own layer's.
+        let (_, near) = tangent_plane(&offsets[..NEAR_MEMBERS.min(m)])?;
+        if !gap_stands_out(offsets, near) {
+            return None;
         }
+        near
+    } else {
+        return None;
     };
     // Heights over the plane, split at their widest gap. The plane of the whole neighbourhood
     // tilts when the two layers' points are unevenly spread (at a sheet's corner), which smears

@@ -66,6 +66,23 @@ pub(crate) fn tangent_plane(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
     if points.len() < 3 {
         return None;
     }
+    let centroid = points.iter().sum::<DVec3>() / points.len() as f64;
+    Some((centroid, smallest_eigenpair(covariance(points)).1))
+}
+
+/// The unit normal of `points`' least-squares plane and their spreads (the covariance's
+/// eigenvalues) from the least, across that plane, to the greatest; None for fewer than three
+/// points.
+pub(crate) fn plane_and_spreads(points: &[DVec3]) -> Option<(DVec3, [f64; 3])> {
+    if points.len() < 3 {
+        return None;
+    }
+    let (spreads, normal) = smallest_eigenpair(covariance(points));
+    Some((normal, spreads))
+}
+
+/// The covariance of `points` about their centroid.
+fn covariance(points: &[DVec3]) -> [[f64; 3]; 3] {
     let count = points.len() as f64;
     let centroid = points.iter().sum::<DVec3>() / count;
     // The six distinct sums of the symmetric covariance, divided once: this runs several
@@ -81,21 +98,21 @@ pub(crate) fn tangent_plane(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
         zz += d.z * d.z;
     }
     let [xx, xy, xz, yy, yz, zz] = [xx, xy, xz, yy, yz, zz].map(|s| s / count);
-    let cov = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
-    Some((centroid, smallest_eigenpair(cov).1))
+    [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
 }
 
-/// The smallest eigenvalue of a symmetric 3×3 matrix and a unit eigenvector for it: the
-/// eigenvalues in closed form (the trigonometric solution of the characteristic cubic), the
-/// vector as the largest cross product of two rows of A − λI, which are orthogonal to it.
-fn smallest_eigenpair(a: [[f64; 3]; 3]) -> (f64, DVec3) {
+/// The eigenvalues of a symmetric 3×3 matrix, ascending, and a unit eigenvector for the
+/// smallest λ: the eigenvalues in closed form (the trigonometric solution of the characteristic
+/// cubic), the vector as the largest cross product of two rows of A − λI, which are orthogonal
+/// to it.
+fn smallest_eigenpair(a: [[f64; 3]; 3]) -> ([f64; 3], DVec3) {
     let q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
     let off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
     let diag = (a[0][0] - q).powi(2) + (a[1][1] - q).powi(2) + (a[2][2] - q).powi(2);
     let p = ((diag + 2.0 * off) / 6.0).sqrt();
     if p <= f64::EPSILON * q.abs().max(f64::MIN_POSITIVE) {
         // A multiple of the identity: every direction is an eigenvector.
-        return (q, DVec3::Z);
+        return ([q; 3], DVec3::Z);
     }
     let b = |r: usize, c: usize| (a[r][c] - if r == c { q } else { 0.0 }) / p;
     let det = b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1))
@@ -103,6 +120,8 @@ fn smallest_eigenpair(a: [[f64; 3]; 3]) -> (f64, DVec3) {
         + b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0));
     let phi = (det / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
     let lambda = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
+    let greatest = q + 2.0 * p * phi.cos();
+    let spreads = [lambda, 3.0 * q - lambda - greatest, greatest];
     let rows = [0, 1, 2].map(|r| {
         DVec3::new(
             a[r][0] - if r == 0 { lambda } else { 0.0 },
@@ -120,11 +139,11 @@ fn smallest_eigenpair(a: [[f64; 3]; 3]) -> (f64, DVec3) {
     .unwrap_or(DVec3::Z);
     let len = best.length();
     if len > 0.0 {
-        (lambda, best / len)
+        (spreads, best / len)
     } else {
         // Two equal smallest eigenvalues (a line-like neighbourhood): any vector orthogonal to
         // the dominant row will do.
-        (lambda, rows[0].any_orthonormal_vector())
+        (spreads, rows[0].any_orthonormal_vector())
     }
 }
 
@@ -139,7 +158,8 @@ mod tests {
         let n = DVec3::ONE.normalize();
         let cov = |r: usize, c: usize| (if r == c { 1.0 } else { 0.0 }) - 0.99 * n[r] * n[c];
         let a = [0, 1, 2].map(|r| [0, 1, 2].map(|c| cov(r, c)));
-        let (lambda, v) = smallest_eigenpair(a);
+        let (spreads, v) = smallest_eigenpair(a);
+        let lambda = spreads[0];
         assert!((lambda - 0.01).abs() < 1e-12, "lambda {lambda}");
         assert!(v.dot(n).abs() > 1.0 - 1e-12, "vector {v}");
     }
@@ -166,9 +186,28 @@ mod tests {
     }
 
     #[test]
+    fn the_spreads_of_a_box_of_points_are_along_its_edges() {
+        // The corners of a box 1 × 4 × 2 turned about z by 30°: spreads 1/4, 1, 4 along its
+        // short, tall and long edges, the short one the normal.
+        let (s, c) = 30f64.to_radians().sin_cos();
+        let turn = |p: DVec3| DVec3::new(c * p.x - s * p.y, s * p.x + c * p.y, p.z);
+        let points: Vec<DVec3> = (0..8)
+            .map(|i| {
+                let half = |bit: usize, len: f64| if i & bit == 0 { -len } else { len } / 2.0;
+                turn(DVec3::new(half(1, 1.0), half(2, 4.0), half(4, 2.0)))
+            })
+            .collect();
+        let (normal, spreads) = plane_and_spreads(&points).unwrap();
+        assert!(normal.dot(turn(DVec3::X)).abs() > 1.0 - 1e-9, "{normal}");
+        for (got, want) in spreads.iter().zip([0.25, 1.0, 4.0]) {
+            assert!((got - want).abs() < 1e-9, "{spreads:?}");
+        }
+    }
+
+    #[test]
     fn a_diagonal_matrix_gives_its_smallest_entry() {
-        let (lambda, v) = smallest_eigenpair([[3.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 2.0]]);
-        assert!((lambda - 0.5).abs() < 1e-12);
+        let (spreads, v) = smallest_eigenpair([[3.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 2.0]]);
+        assert_eq!(spreads.map(|x| (x * 1e9).round() / 1e9), [0.5, 2.0, 3.0]);
         assert!(v.dot(DVec3::Y).abs() > 1.0 - 1e-12);
     }
 }

@@ -77,3 +77,58 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
     // The two rims and a few holes (21 before the growth kept split pairs apart, 4 after).
     assert!(report.boundary_loops <= 6, "{report:?}");
 }
+
+#[test]
+fn a_plate_two_spacings_thick_is_not_bridged_through() {
+    // A 60 × 40 plate 0.6 thick, its faces and rim sampled at random at one density (spacing
+    // ~0.31: the faces are two spacings apart). A neighbourhood there is about as thick as it
+    // is wide, so its least-spread axis is not the plate's normal but tilted across it, and
+    // over that plane the faces' heights showed no gap: most rows kept the other face's points.
+    let mut rng = Rng(17);
+    let (long, wide, thick) = (60.0f32, 40.0f32, 0.6f32);
+    let per_face = 25_000;
+    let mut pts: Vec<[f32; 3]> = (0..2 * per_face)
+        .map(|i| {
+            let z = if i < per_face { 0.0 } else { thick };
+            [long * rng.next_f32(), wide * rng.next_f32(), z]
+        })
+        .collect();
+    let perimeter = 2.0 * (long + wide);
+    let rim = (perimeter * thick * per_face as f32 / (long * wide)) as usize;
+    for _ in 0..rim {
+        let s = perimeter * rng.next_f32();
+        let (x, y) = if s < long {
+            (s, 0.0)
+        } else if s < long + wide {
+            (long, s - long)
+        } else if s < 2.0 * long + wide {
+            (2.0 * long + wide - s, wide)
+        } else {
+            (0.0, perimeter - s)
+        };
+        pts.push([x, y, thick * rng.next_f32()]);
+    }
+    let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
+    let report = lot::topology::analyze(pts.len(), &mesh.triangles);
+    assert!(report.is_clean(), "{report:?}");
+    // Triangles joining the faces more than two spacings in from the rim.
+    let spacing = (long * wide / per_face as f32).sqrt();
+    let through = mesh
+        .triangles
+        .iter()
+        .filter(|t| {
+            let p = t.map(|i| pts[i as usize]);
+            let on_top = p.iter().filter(|q| q[2] > 0.5 * thick).count();
+            let (x, y) = (
+                (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+                (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+            );
+            let wall = x.min(y).min(long - x).min(wide - y);
+            on_top != 0 && on_top != 3 && wall > 2.0 * spacing
+        })
+        .count();
+    // 413 through and 116 loops before the split tried the plane of each point's nearest
+    // neighbours, which lie on its own face; the few left are hole fills.
+    assert!(through <= 26, "{through} triangles bridge the plate");
+    assert!(report.boundary_loops <= 33, "{report:?}");
+}

@@ -128,7 +128,7 @@ fn a_plate_two_spacings_thick_is_not_bridged_through() {
         })
         .count();
     // 413 through and 116 loops before the split tried the plane of each point's nearest
-    // neighbours, which lie on its own face; the few left are hole fills.
+    // neighbours, which lie on its own face.
     assert!(through <= 26, "{through} triangles bridge the plate");
     assert!(report.boundary_loops <= 33, "{report:?}");
 }

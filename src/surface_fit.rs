@@ -67,7 +67,10 @@ pub(crate) fn tangent_plane(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
         return None;
     }
     let centroid = points.iter().sum::<DVec3>() / points.len() as f64;
-    Some((centroid, smallest_eigenpair(covariance(points)).1))
+    Some((
+        centroid,
+        spreads_and_least_axis(covariance(points, centroid)).1,
+    ))
 }
 
 /// The unit normal of `points`' least-squares plane and their spreads (the covariance's
@@ -77,14 +80,14 @@ pub(crate) fn plane_and_spreads(points: &[DVec3]) -> Option<(DVec3, [f64; 3])> {
     if points.len() < 3 {
         return None;
     }
-    let (spreads, normal) = smallest_eigenpair(covariance(points));
+    let centroid = points.iter().sum::<DVec3>() / points.len() as f64;
+    let (spreads, normal) = spreads_and_least_axis(covariance(points, centroid));
     Some((normal, spreads))
 }
 
-/// The covariance of `points` about their centroid.
-fn covariance(points: &[DVec3]) -> [[f64; 3]; 3] {
+/// The covariance of `points` about their `centroid`.
+fn covariance(points: &[DVec3], centroid: DVec3) -> [[f64; 3]; 3] {
     let count = points.len() as f64;
-    let centroid = points.iter().sum::<DVec3>() / count;
     // The six distinct sums of the symmetric covariance, divided once: this runs several
     // times per point in the layer split, and per-term divisions were most of its cost.
     let (mut xx, mut xy, mut xz, mut yy, mut yz, mut zz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
@@ -105,7 +108,7 @@ fn covariance(points: &[DVec3]) -> [[f64; 3]; 3] {
 /// smallest λ: the eigenvalues in closed form (the trigonometric solution of the characteristic
 /// cubic), the vector as the largest cross product of two rows of A − λI, which are orthogonal
 /// to it.
-fn smallest_eigenpair(a: [[f64; 3]; 3]) -> ([f64; 3], DVec3) {
+fn spreads_and_least_axis(a: [[f64; 3]; 3]) -> ([f64; 3], DVec3) {
     let q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
     let off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
     let diag = (a[0][0] - q).powi(2) + (a[1][1] - q).powi(2) + (a[2][2] - q).powi(2);
@@ -152,13 +155,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_smallest_eigenpair_of_a_flat_covariance_is_its_normal() {
+    fn the_least_axis_of_a_flat_covariance_is_its_normal() {
         // Points spread in the plane x + y + z = 0 (covariance I − nnᵀ, n = (1,1,1)/√3) plus a
         // little thickness along n.
         let n = DVec3::ONE.normalize();
         let cov = |r: usize, c: usize| (if r == c { 1.0 } else { 0.0 }) - 0.99 * n[r] * n[c];
         let a = [0, 1, 2].map(|r| [0, 1, 2].map(|c| cov(r, c)));
-        let (spreads, v) = smallest_eigenpair(a);
+        let (spreads, v) = spreads_and_least_axis(a);
         let lambda = spreads[0];
         assert!((lambda - 0.01).abs() < 1e-12, "lambda {lambda}");
         assert!(v.dot(n).abs() > 1.0 - 1e-12, "vector {v}");
@@ -206,7 +209,8 @@ mod tests {
 
     #[test]
     fn a_diagonal_matrix_gives_its_smallest_entry() {
-        let (spreads, v) = smallest_eigenpair([[3.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 2.0]]);
+        let (spreads, v) =
+            spreads_and_least_axis([[3.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 2.0]]);
         assert_eq!(spreads.map(|x| (x * 1e9).round() / 1e9), [0.5, 2.0, 3.0]);
         assert!(v.dot(DVec3::Y).abs() > 1.0 - 1e-12);
     }

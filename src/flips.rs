@@ -8,9 +8,9 @@
 //! triangulation, whose smallest angles are the largest any triangulation of the points has.
 //!
 //! A flip replaces (a, b, c) and (b, a, d), which share a → b, by (a, d, c) and (d, b, c). It is
-//! made only where it leaves the surface in place: both pairs nearly flat (folded by at most
-//! `FLIP_FOLD_DEG`), neither new triangle turned against the old pair's normal (the quad is
-//! convex), the edge c–d new, and the new pair passing the growth's checks of topology, folds
+//! made only where it leaves the surface in place: the new diagonal c–d passes within
+//! `FLIP_MAX_MOVE` × |ab| of the old one, neither new triangle turned against the old pair's
+//! normal (the quad is convex), the edge c–d new, and the new pair passing the growth's checks of topology, folds
 //! against its neighbours and intersections (exact, as everywhere). The covering guard is
 //! not asked: a point still unused here is never meshed, and the pair covers the same quad.
 //! Only triangles under `SLIVER_DEG` are looked at (the first sweep finds them in parallel, the
@@ -31,9 +31,11 @@ use crate::progress::{Reporter, Stage};
 use glam::Vec3;
 use rayon::prelude::*;
 
-/// Largest fold of the two triangles of a flip, before and after (degrees): under it, the other
-/// diagonal moves the surface by at most ~0.05 of the edge length.
-const FLIP_FOLD_DEG: f32 = 20.0;
+/// How far a flip may move the surface, in lengths of the edge it takes out: the distance
+/// between the quad's two diagonals. A sliver's height bounds it, so most sliver flips pass.
+/// The pair's fold is no measure of it (the rule until 2026-12-20 was a fold under 20°, before
+/// and after): a sliver is so thin that its apex lifted by a fortieth of the edge folds it ~37°.
+const FLIP_MAX_MOVE: f32 = 0.1;
 /// Pairs whose smallest angle is at least this (degrees) are left as they are.
 const SLIVER_DEG: f32 = 10.0;
 /// Smallest gain of the pair's smallest angle that makes a flip (degrees).
@@ -116,6 +118,15 @@ pub(crate) fn improve_angles(
     Ok(flipped)
 }
 
+/// Whether trading diagonal a–b of the quad a, c, b, d for c–d moves the surface by at most
+/// `FLIP_MAX_MOVE` × |ab|: the two diagonals are the opposite edges of the tetrahedron a, b, c,
+/// d, and the surface moves by their distance, 6 × its volume / |ab × cd|.
+fn moves_little(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> bool {
+    let (ab, cd) = (b - a, d - c);
+    let six_volume = ab.dot((c - a).cross(d - a)).abs();
+    six_volume <= FLIP_MAX_MOVE * ab.length() * ab.cross(cd).length()
+}
+
 /// Whether a live triangle has an angle under `sliver` (radians).
 fn is_sliver(tri: [u32; 3], pos: &[Vec3], sliver: f32) -> bool {
     if tri[0] == NONE {
@@ -153,11 +164,11 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         return None;
     }
     let normal = |t: [u32; 3]| triangle_normal(pos(t[0]), pos(t[1]), pos(t[2]));
-    let (n1, n2, m1, m2) = (normal(t1), normal(t2), normal(new[0]), normal(new[1]));
-    let flat = FLIP_FOLD_DEG.to_radians().cos();
-    let old_mean = n1 + n2;
-    if n1.dot(n2) < flat || m1.dot(m2) < flat || m1.dot(old_mean) <= 0.0 || m2.dot(old_mean) <= 0.0
-    {
+    let old_mean = normal(t1) + normal(t2);
+    if normal(new[0]).dot(old_mean) <= 0.0 || normal(new[1]).dot(old_mean) <= 0.0 {
+        return None;
+    }
+    if !moves_little(pos(a), pos(bb), pos(c), pos(d)) {
         return None;
     }
     // Take the pair out, check the flipped pair in its place, and put back whichever wins.
@@ -225,10 +236,22 @@ mod tests {
     }
 
     #[test]
-    fn a_folded_pair_is_left_as_it_is() {
-        // c and d 0.1 up: the pair folds by ~67°, beyond the 20° a flip may change.
-        let (flipped, tris) = flip_rhombus(0.1);
-        assert_eq!(flipped, 0);
-        assert_eq!(tris, vec![[0, 1, 2], [0, 3, 1]]);
+    fn a_sliver_pair_folded_by_a_small_lift_flips() {
+        // c and d 0.05 up: the pair folds by ~37° (the old 20° fold rule refused it), yet its
+        // diagonals are 0.05 apart, a fortieth of the edge taken out.
+        let (flipped, tris) = flip_rhombus(0.05);
+        assert_eq!(flipped, 1);
+        assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
+    }
+
+    #[test]
+    fn the_surface_moves_by_the_distance_between_the_diagonals() {
+        let (a, b) = (Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0));
+        let at = |z: f32| (Vec3::new(0.0, 0.5, z), Vec3::new(0.0, -0.5, z));
+        // |ab| = 2: up to 0.2 apart.
+        for (lift, small) in [(0.0, true), (0.19, true), (-0.19, true), (0.21, false)] {
+            let (c, d) = at(lift);
+            assert_eq!(moves_little(a, b, c, d), small, "lift {lift}");
+        }
     }
 }

@@ -1,5 +1,6 @@
 //! The whole run, stage by stage: validate and centre, merge exact duplicates, build the grid,
-//! find neighbours, merge near duplicates, grow from seeds, close holes, orient and count.
+//! find neighbours, merge near duplicates (and mesh the rest as a cloud of its own if any
+//! merged), grow from seeds, close holes, orient and count.
 
 use crate::cloud::{self, PointSource};
 use crate::front::Builder;
@@ -135,19 +136,36 @@ fn run_stages(
         });
     }
     clock.lap(Stage::Duplicates);
+    if alive_count < pos.len() {
+        // The merged points still hold places in their neighbours' rows: a cloud whose every
+        // point has a near twin (two exports of one scan) would be meshed with half of k. The
+        // survivors are meshed as a cloud of their own instead, their rows found among them.
+        let survivors: Vec<u32> = caller
+            .iter()
+            .zip(&merged)
+            .filter(|&(_, &m)| m == NONE)
+            .map(|(&c, _)| c)
+            .collect();
+        let before = FirstRun {
+            first: &first,
+            caller: &caller,
+            merged: &merged,
+            times: clock.times,
+        };
+        return mesh_survivors(source, params, workers, progress, before, survivors);
+    }
 
     if params.denoise {
         rep.force(Stage::Denoise, 0.0)?;
         let verdicts = workers.run(|| denoise::select(&pos, &nbrs, &alive));
         clock.lap(Stage::Denoise);
-        let before = Denoised {
+        let before = FirstRun {
             first: &first,
             caller: &caller,
             merged: &merged,
-            verdicts: &verdicts,
             times: clock.times,
         };
-        return mesh_denoised(source, params, workers, progress, before);
+        return mesh_denoised(source, params, workers, progress, before, &verdicts);
     }
 
     rep.force(Stage::Growth, 0.0)?;
@@ -266,71 +284,60 @@ fn run_stages(
     })
 }
 
-/// What the first stages left for a denoised run: the duplicate maps and the denoising verdicts
-/// (internal indices), and the time spent so far.
-struct Denoised<'a> {
+/// What the first stages left for a second run on some of the points: the duplicate maps
+/// (internal indices) and the time spent so far.
+struct FirstRun<'a> {
     first: &'a [u32],
     caller: &'a [u32],
     merged: &'a [u32],
-    verdicts: &'a [denoise::Verdict],
     times: Vec<(Stage, std::time::Duration)>,
 }
 
-/// Meshes the points the denoising step kept, as a cloud of their own (so their neighbourhoods
-/// are found among kept points only), and maps the result back to the caller's points.
-fn mesh_denoised(
+/// A run of all the stages on the caller points `kept` (sorted), as a cloud of their own,
+/// mapped back to caller indices: its triangles, and what it made of each kept point (by its
+/// place in `kept`).
+struct SubsetRun {
+    triangles: Vec<[u32; 3]>,
+    status: Vec<PointStatus>,
+    summary: Summary,
+}
+
+fn run_on_subset(
     source: &dyn PointSource,
+    kept: &[u32],
     params: &Params,
     workers: &Workers,
     progress: &mut dyn FnMut(Stage, f32) -> ControlFlow<()>,
-    d: Denoised,
-) -> Result<Triangulation, Error> {
-    let n = source.len();
-    let mut kept: Vec<u32> = d
-        .verdicts
+) -> Result<SubsetRun, Error> {
+    let inner = run_stages(&Subset { source, ids: kept }, params, workers, progress)?;
+    let to_caller = |s: u32| kept[s as usize];
+    let status = inner
+        .point_status
         .iter()
-        .zip(d.caller)
-        .zip(d.merged)
-        .filter(|((v, _), m)| **v == denoise::Verdict::Keep && **m == NONE)
-        .map(|((_, &c), _)| c)
-        .collect();
-    kept.sort_unstable();
-    let plain = Params {
-        denoise: false,
-        max_points: 0,
-        ..params.clone()
-    };
-    let inner = run_stages(&Subset { source, ids: &kept }, &plain, workers, progress)?;
-    let mut subset_of = vec![NONE; n];
-    for (s, &c) in kept.iter().enumerate() {
-        subset_of[c as usize] = s as u32;
-    }
-    // What the inner run made of a kept point (internal index), in caller indices. The inner
-    // run does not denoise, so it reports only Used, Unused and Duplicate.
-    let kept_status =
-        |i: u32| match inner.point_status[subset_of[d.caller[i as usize] as usize] as usize] {
-            PointStatus::Duplicate(s) => PointStatus::Duplicate(kept[s as usize]),
+        .map(|&st| match st {
+            PointStatus::Duplicate(s) => PointStatus::Duplicate(to_caller(s)),
+            PointStatus::Thinned(s) => PointStatus::Thinned(to_caller(s)),
             other => other,
-        };
-    let status = caller_status(n, d.first, d.caller, d.merged, |i| match d.verdicts[i] {
-        denoise::Verdict::Outlier => PointStatus::Outlier,
-        // The kept point stands for it — or, if the inner run merged that one as a near
-        // duplicate (the kept points are sparser, so their tolerance is wider), its
-        // representative.
-        denoise::Verdict::Covered(j) => match kept_status(j) {
-            PointStatus::Duplicate(r) => PointStatus::Thinned(r),
-            _ => PointStatus::Thinned(d.caller[j as usize]),
-        },
-        denoise::Verdict::Keep => kept_status(i as u32),
-    });
-    let triangles: Vec<[u32; 3]> = inner
-        .triangles
-        .iter()
-        .map(|t| t.map(|s| kept[s as usize]))
+        })
         .collect();
-    // The first stages ran twice (on all points, then on the kept ones): one time per stage.
-    let mut stage_times = d.times;
-    for (stage, t) in inner.summary.stage_times {
+    let triangles = inner.triangles.iter().map(|t| t.map(to_caller)).collect();
+    Ok(SubsetRun {
+        triangles,
+        status,
+        summary: inner.summary,
+    })
+}
+
+/// The caller's triangulation from a second run: the first run's times added to the second's
+/// (one time per stage), the statuses counted anew.
+fn finish_second_run(
+    n: usize,
+    first_times: Vec<(Stage, std::time::Duration)>,
+    second: SubsetRun,
+    status: Vec<PointStatus>,
+) -> Triangulation {
+    let mut stage_times = first_times;
+    for (stage, t) in second.summary.stage_times {
         match stage_times.iter_mut().find(|(s, _)| *s == stage) {
             Some((_, sum)) => *sum += t,
             None => stage_times.push((stage, t)),
@@ -339,14 +346,90 @@ fn mesh_denoised(
     let mut summary = Summary {
         points: n,
         stage_times,
-        ..inner.summary
+        ..second.summary
     };
     count_statuses(&mut summary, &status);
-    Ok(Triangulation {
-        triangles,
+    Triangulation {
+        triangles: second.triangles,
         point_status: status,
         summary,
-    })
+    }
+}
+
+/// Meshes the points left after merging near duplicates (`survivors`, caller indices), as a
+/// cloud of their own. Its near-duplicate tolerance is 0: the survivors are sparser than the
+/// cloud, so the same fraction of their spacing would merge points that are not duplicates at
+/// the cloud's density (and each run would widen it again).
+fn mesh_survivors(
+    source: &dyn PointSource,
+    params: &Params,
+    workers: &Workers,
+    progress: &mut dyn FnMut(Stage, f32) -> ControlFlow<()>,
+    d: FirstRun,
+    mut survivors: Vec<u32>,
+) -> Result<Triangulation, Error> {
+    let n = source.len();
+    survivors.sort_unstable();
+    let inner_params = Params {
+        duplicate_tolerance: 0.0,
+        max_points: 0,
+        ..params.clone()
+    };
+    let second = run_on_subset(source, &survivors, &inner_params, workers, progress)?;
+    let mut place = vec![NONE; n];
+    for (s, &c) in survivors.iter().enumerate() {
+        place[c as usize] = s as u32;
+    }
+    let status = caller_status(n, d.first, d.caller, d.merged, |i| {
+        second.status[place[d.caller[i] as usize] as usize]
+    });
+    Ok(finish_second_run(n, d.times, second, status))
+}
+
+/// Meshes the points the denoising step kept, as a cloud of their own (so their neighbourhoods
+/// are found among kept points only), and maps the result back to the caller's points. No
+/// point was merged as a near duplicate by then (see `mesh_survivors`).
+fn mesh_denoised(
+    source: &dyn PointSource,
+    params: &Params,
+    workers: &Workers,
+    progress: &mut dyn FnMut(Stage, f32) -> ControlFlow<()>,
+    d: FirstRun,
+    verdicts: &[denoise::Verdict],
+) -> Result<Triangulation, Error> {
+    let n = source.len();
+    let mut kept: Vec<u32> = verdicts
+        .iter()
+        .zip(d.caller)
+        .filter(|(v, _)| **v == denoise::Verdict::Keep)
+        .map(|(_, &c)| c)
+        .collect();
+    kept.sort_unstable();
+    let plain = Params {
+        denoise: false,
+        max_points: 0,
+        ..params.clone()
+    };
+    let second = run_on_subset(source, &kept, &plain, workers, progress)?;
+    let mut place = vec![NONE; n];
+    for (s, &c) in kept.iter().enumerate() {
+        place[c as usize] = s as u32;
+    }
+    // What the second run made of a kept point (internal index). It does not denoise, so it
+    // reports only Used, Unused and Duplicate.
+    let kept_status = |i: u32| second.status[place[d.caller[i as usize] as usize] as usize];
+    let status = caller_status(n, d.first, d.caller, d.merged, |i| match verdicts[i] {
+        denoise::Verdict::Outlier => PointStatus::Outlier,
+        // The kept point stands for it — or, if the second run merged that one as a near
+        // duplicate (the kept points are sparser, so their tolerance is wider), its
+        // representative.
+        denoise::Verdict::Covered(j) => match kept_status(j) {
+            PointStatus::Duplicate(r) => PointStatus::Thinned(r),
+            _ => PointStatus::Thinned(d.caller[j as usize]),
+        },
+        denoise::Verdict::Keep => kept_status(i as u32),
+    });
+    Ok(finish_second_run(n, d.times, second, status))
 }
 
 /// The points of `source` listed in `ids`, as a cloud of their own.

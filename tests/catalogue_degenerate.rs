@@ -164,6 +164,47 @@ fn a_cloud_given_twice_meshes_once_and_reports_the_copies() {
     assert!(used_share(&mesh) >= 0.99);
 }
 
+#[test]
+fn a_cloud_given_twice_a_hair_apart_meshes_as_the_cloud_once() {
+    // Two exports of one scan whose coordinates differ in the last digits: every point has a
+    // near twin, merged as a duplicate. The twins must not keep their places in the rows of
+    // the k nearest (they took half of each, and the torus came out with holes): the mesh is
+    // the one of a single copy, triangle for triangle.
+    let one = torus(90, 30, 2.0, 0.7, &mut Rng(8));
+    let twice: Vec<[f32; 3]> = one
+        .iter()
+        .flat_map(|&p| [p, [p[0] + 2e-6, p[1] - 1e-6, p[2] + 1e-6]])
+        .collect();
+    let mesh = triangulate(&twice, &Params::default()).unwrap();
+    assert_clean(&twice, &mesh);
+    for i in 0..one.len() {
+        assert_eq!(
+            mesh.point_status[2 * i + 1],
+            PointStatus::Duplicate(2 * i as u32),
+            "twin of point {i}"
+        );
+    }
+    let single = triangulate(&one, &Params::default()).unwrap();
+    let canonical = |m: &Triangulation, step: u32| {
+        let mut t: Vec<[u32; 3]> = m
+            .triangles
+            .iter()
+            .map(|t| {
+                let mut s = t.map(|v| v / step);
+                s.sort_unstable();
+                s
+            })
+            .collect();
+        t.sort_unstable();
+        t
+    };
+    assert_eq!(mesh.summary.boundary_loops, single.summary.boundary_loops);
+    assert!(
+        canonical(&mesh, 2) == canonical(&single, 1),
+        "not the triangles of the cloud once"
+    );
+}
+
 /// Two parallel jittered grids, `gap` apart along z, spacing 1: the sheets must be meshed each on
 /// its own, with no triangle joining them.
 fn two_sheets(gap: f32) {

@@ -112,11 +112,44 @@ pub(crate) fn grow_tiles(
         all.front.extend_from_slice(&g.front);
         all.seeds += g.seeds;
     }
+    drop_small_patches(&mut all, pos.len(), nbrs.k);
     rep.tick(Stage::Growth, 0.9)?;
     orient_consistently(&mut all.triangles, &all.front, pos, nbrs, &mut || {
         rep.tick(Stage::Growth, 0.9)
     })?;
     Ok(all)
+}
+
+/// Takes out the tiles' patches of fewer than `k` points: seeds that could not grow, whose
+/// orientation is their seed's guess and too small to be set right by the votes across the
+/// seams. Grown on, they spread it: a 60 × 40 plate two spacings thick, whose faces the
+/// octree's middle plane runs between (its tiles' cores held ~50 points), came out with 44% of
+/// its faces turned inward and cracks of hundreds of edges where the two orientations met. Their
+/// points are left to the seam growth, which reaches them from the patches around or re-seeds
+/// there beside meshed points (a few hundred points of a million on igea 1M).
+fn drop_small_patches(grown: &mut Grown, n: usize, k: usize) {
+    let mut sets = crate::unionfind::UnionFind::new(n);
+    for t in &grown.triangles {
+        sets.union(t[0], t[1]);
+        sets.union(t[1], t[2]);
+    }
+    let mut in_patch = vec![false; n];
+    for t in &grown.triangles {
+        for &v in t {
+            in_patch[v as usize] = true;
+        }
+    }
+    let mut points = vec![0u32; n];
+    for v in 0..n as u32 {
+        if in_patch[v as usize] {
+            points[sets.find(v) as usize] += 1;
+        }
+    }
+    let big = |sets: &mut crate::unionfind::UnionFind, v: u32| {
+        points[sets.find(v) as usize] as usize >= k
+    };
+    grown.triangles.retain(|t| big(&mut sets, t[0]));
+    grown.front.retain(|&v| big(&mut sets, v));
 }
 
 /// Grows one tile's core with the ordinary builder, over the tile's own points renumbered from

@@ -142,15 +142,17 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // 3249 and 3513 before the growth kept the layer split's pairs apart; 3251, 3520 and 19
     // components before the last hole sweeps judged fills by the stacking guard rather than
     // the free sectors (2588 and 3382 before the split looked at thick neighbourhoods' nearest
-    // points).
-    assert!(report.boundary_loops <= 2589, "{report:?}");
+    // points; 2589, 3384 and 15 components before the tiles' patches of fewer than k points
+    // were left to the seam growth, which took the outdoor scan's boundary edges down by 15%
+    // and fixed the plate of `regress_parallel_sheets_stitched`).
+    assert!(report.boundary_loops <= 2593, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 3384,
+        mesh.summary.unused_points <= 3430,
         "{} points unused",
         mesh.summary.unused_points
     );
     assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
-    assert!(report.components <= 15, "{report:?}");
+    assert!(report.components <= 14, "{report:?}");
 }
 
 #[test]

@@ -142,7 +142,8 @@ fn a_misregistered_multi_scan_sphere_is_meshed_from_nearly_all_its_points() {
     assert!(used >= 0.99, "used {used}");
     // Its crumpled spots leave small loops whose fills fold within the crease pass's bound but
     // out of the free sectors of tilted fans: 201 loops, 300 when the last hole sweeps asked
-    // for the sectors rather than the stacking guard.
+    // for the sectors rather than the stacking guard; 203 since the tiles' patches of fewer
+    // than k points are left to the seam growth.
     let loops = mesh.summary.boundary_loops;
-    assert!(loops <= 201, "{loops} loops");
+    assert!(loops <= 203, "{loops} loops");
 }

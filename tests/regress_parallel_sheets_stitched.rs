@@ -128,7 +128,37 @@ fn a_plate_two_spacings_thick_is_not_bridged_through() {
         })
         .count();
     // 413 through and 116 loops before the split tried the plane of each point's nearest
-    // neighbours, which lie on its own face.
+    // neighbours, which lie on its own face; 33 loops before the tiles' small patches were
+    // taken out (below).
     assert!(through <= 26, "{through} triangles bridge the plate");
-    assert!(report.boundary_loops <= 33, "{report:?}");
+    assert!(report.boundary_loops <= 14, "{report:?}");
+    // Each face turned mostly one way, the two faces opposite ways. The tiles' seeds (the
+    // octree's middle plane runs between the faces, so their cores held ~50 points) turned
+    // patches inward, and the front spread that over 41% of the faces' triangles, with cracks
+    // hundreds of edges long where the two orientations met; without those patches, 15% are
+    // left turned, on the bottom face, where one front passes through the bridges above.
+    let facing = |z: f32| {
+        let on_face: Vec<f32> = mesh
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| pts[i as usize]))
+            .filter(|p| p.iter().all(|q| q[2] == z))
+            .map(|p| {
+                let (u, v) = (
+                    [p[1][0] - p[0][0], p[1][1] - p[0][1]],
+                    [p[2][0] - p[0][0], p[2][1] - p[0][1]],
+                );
+                u[0] * v[1] - u[1] * v[0]
+            })
+            .collect();
+        let up = on_face.iter().filter(|&&nz| nz > 0.0).count();
+        (up, on_face.len() - up)
+    };
+    let ((top_up, top_down), (bottom_up, bottom_down)) = (facing(thick), facing(0.0));
+    let turned = top_up.min(top_down) + bottom_up.min(bottom_down);
+    let all = top_up + top_down + bottom_up + bottom_down;
+    assert!(
+        turned * 100 <= 16 * all && (top_up > top_down) != (bottom_up > bottom_down),
+        "top face {top_up} up, {top_down} down; bottom face {bottom_up} up, {bottom_down} down"
+    );
 }

@@ -10,9 +10,10 @@
 //! A flip replaces (a, b, c) and (b, a, d), which share a → b, by (a, d, c) and (d, b, c). It is
 //! made only where it leaves the surface in place: the new diagonal c–d passes within
 //! `FLIP_MAX_MOVE` × |ab| of the old one, neither new triangle turned against the old pair's
-//! normal (the quad is convex), the edge c–d new, and the new pair passing the growth's checks of topology, folds
-//! against its neighbours and intersections (exact, as everywhere). The covering guard is
-//! not asked: a point still unused here is never meshed, and the pair covers the same quad.
+//! normal (the quad is convex), the edge c–d new, and the new pair passing the growth's checks
+//! of topology, folds against its neighbours and intersections (exact, as everywhere). The
+//! covering guard is not asked: a point still unused here is never meshed, and the pair covers
+//! the same quad.
 //! Only triangles under `SLIVER_DEG` are looked at (the first sweep finds them in parallel, the
 //! next ones look around the quads the last one flipped), and a flip must raise the pair's
 //! smallest angle by `MIN_GAIN_DEG`: each flip raises the sorted list of the mesh's angles, so
@@ -20,7 +21,7 @@
 //! loops and the number of triangles stay as they were.
 //!
 //! Measured on `igea_1M_sampled` (a random sampling): triangles with an angle under 10°,
-//! 7.7% → 6.2% (CGAL's advancing front, which picks Delaunay facets: 6.0%), 0.85 s on 2 cores.
+//! 7.7% → 6.1% (CGAL's advancing front, which picks Delaunay facets: 6.0%), 0.85 s on 2 cores.
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};

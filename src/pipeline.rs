@@ -293,9 +293,9 @@ struct FirstRun<'a> {
     times: Vec<(Stage, std::time::Duration)>,
 }
 
-/// A run of all the stages on the caller points `kept` (sorted), as a cloud of their own,
-/// mapped back to caller indices: its triangles, and what it made of each kept point (by its
-/// place in `kept`).
+/// A run of all the stages on some of the caller's points, as a cloud of their own, mapped
+/// back to caller indices: its triangles, and what it made of each of those points (indexed by
+/// caller point; the others are not looked at).
 struct SubsetRun {
     triangles: Vec<[u32; 3]>,
     status: Vec<PointStatus>,
@@ -304,22 +304,22 @@ struct SubsetRun {
 
 fn run_on_subset(
     source: &dyn PointSource,
-    kept: &[u32],
+    mut kept: Vec<u32>,
     params: &Params,
     workers: &Workers,
     progress: &mut dyn FnMut(Stage, f32) -> ControlFlow<()>,
 ) -> Result<SubsetRun, Error> {
-    let inner = run_stages(&Subset { source, ids: kept }, params, workers, progress)?;
+    kept.sort_unstable();
+    let inner = run_stages(&Subset { source, ids: &kept }, params, workers, progress)?;
     let to_caller = |s: u32| kept[s as usize];
-    let status = inner
-        .point_status
-        .iter()
-        .map(|&st| match st {
+    let mut status = vec![PointStatus::Unused; source.len()];
+    for (&c, &st) in kept.iter().zip(&inner.point_status) {
+        status[c as usize] = match st {
             PointStatus::Duplicate(s) => PointStatus::Duplicate(to_caller(s)),
             PointStatus::Thinned(s) => PointStatus::Thinned(to_caller(s)),
             other => other,
-        })
-        .collect();
+        };
+    }
     let triangles = inner.triangles.iter().map(|t| t.map(to_caller)).collect();
     Ok(SubsetRun {
         triangles,
@@ -366,22 +366,17 @@ fn mesh_survivors(
     workers: &Workers,
     progress: &mut dyn FnMut(Stage, f32) -> ControlFlow<()>,
     d: FirstRun,
-    mut survivors: Vec<u32>,
+    survivors: Vec<u32>,
 ) -> Result<Triangulation, Error> {
     let n = source.len();
-    survivors.sort_unstable();
     let inner_params = Params {
         duplicate_tolerance: 0.0,
         max_points: 0,
         ..params.clone()
     };
-    let second = run_on_subset(source, &survivors, &inner_params, workers, progress)?;
-    let mut place = vec![NONE; n];
-    for (s, &c) in survivors.iter().enumerate() {
-        place[c as usize] = s as u32;
-    }
+    let second = run_on_subset(source, survivors, &inner_params, workers, progress)?;
     let status = caller_status(n, d.first, d.caller, d.merged, |i| {
-        second.status[place[d.caller[i] as usize] as usize]
+        second.status[d.caller[i] as usize]
     });
     Ok(finish_second_run(n, d.times, second, status))
 }
@@ -398,26 +393,21 @@ fn mesh_denoised(
     verdicts: &[denoise::Verdict],
 ) -> Result<Triangulation, Error> {
     let n = source.len();
-    let mut kept: Vec<u32> = verdicts
+    let kept: Vec<u32> = verdicts
         .iter()
         .zip(d.caller)
         .filter(|(v, _)| **v == denoise::Verdict::Keep)
         .map(|(_, &c)| c)
         .collect();
-    kept.sort_unstable();
     let plain = Params {
         denoise: false,
         max_points: 0,
         ..params.clone()
     };
-    let second = run_on_subset(source, &kept, &plain, workers, progress)?;
-    let mut place = vec![NONE; n];
-    for (s, &c) in kept.iter().enumerate() {
-        place[c as usize] = s as u32;
-    }
+    let second = run_on_subset(source, kept, &plain, workers, progress)?;
     // What the second run made of a kept point (internal index). It does not denoise, so it
     // reports only Used, Unused and Duplicate.
-    let kept_status = |i: u32| second.status[place[d.caller[i as usize] as usize] as usize];
+    let kept_status = |i: u32| second.status[d.caller[i as usize] as usize];
     let status = caller_status(n, d.first, d.caller, d.merged, |i| match verdicts[i] {
         denoise::Verdict::Outlier => PointStatus::Outlier,
         // The kept point stands for it — or, if the second run merged that one as a near

@@ -144,6 +144,18 @@ fn two_coincident_clusters_are_too_few_distinct_points() {
     }
 }
 
+/// In a cloud of `n` points given twice, interleaved (point i at 2i, its copy at 2i + 1): every
+/// copy is reported as a duplicate of its original.
+fn assert_second_copies_are_duplicates(mesh: &Triangulation, n: usize) {
+    for i in 0..n {
+        assert_eq!(
+            mesh.point_status[2 * i + 1],
+            PointStatus::Duplicate(2 * i as u32),
+            "copy of point {i}"
+        );
+    }
+}
+
 #[test]
 fn a_cloud_given_twice_meshes_once_and_reports_the_copies() {
     // Two coincident copies of a sphere, interleaved: the second copy is all duplicates of the
@@ -152,13 +164,7 @@ fn a_cloud_given_twice_meshes_once_and_reports_the_copies() {
     let twice: Vec<[f32; 3]> = one.iter().flat_map(|&p| [p, p]).collect();
     let mesh = triangulate(&twice, &Params::default()).unwrap();
     assert_clean(&twice, &mesh);
-    for i in 0..one.len() {
-        assert_eq!(
-            mesh.point_status[2 * i + 1],
-            PointStatus::Duplicate(2 * i as u32),
-            "copy of point {i}"
-        );
-    }
+    assert_second_copies_are_duplicates(&mesh, one.len());
     let single = triangulate(&one, &Params::default()).unwrap();
     assert_eq!(mesh.triangles.len(), single.triangles.len());
     assert!(used_share(&mesh) >= 0.99);
@@ -177,13 +183,7 @@ fn a_cloud_given_twice_a_hair_apart_meshes_as_the_cloud_once() {
         .collect();
     let mesh = triangulate(&twice, &Params::default()).unwrap();
     assert_clean(&twice, &mesh);
-    for i in 0..one.len() {
-        assert_eq!(
-            mesh.point_status[2 * i + 1],
-            PointStatus::Duplicate(2 * i as u32),
-            "twin of point {i}"
-        );
-    }
+    assert_second_copies_are_duplicates(&mesh, one.len());
     let single = triangulate(&one, &Params::default()).unwrap();
     let canonical = |m: &Triangulation, step: u32| {
         let mut t: Vec<[u32; 3]> = m

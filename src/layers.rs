@@ -72,6 +72,11 @@ impl Separated {
         self.pairs.len()
     }
 
+    /// Every pair, both ways round, sorted.
+    pub(crate) fn pairs(&self) -> &[(u32, u32)] {
+        &self.pairs
+    }
+
     /// Whether `a` and `b` were put on two layers.
     pub(crate) fn apart(&self, a: u32, b: u32) -> bool {
         self.split.get(a as usize).copied().unwrap_or(false)

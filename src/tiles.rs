@@ -114,9 +114,14 @@ pub(crate) fn grow_tiles(
     }
     drop_small_patches(&mut all, pos.len(), nbrs.k);
     rep.tick(Stage::Growth, 0.9)?;
-    orient_consistently(&mut all.triangles, &all.front, pos, nbrs, &mut || {
-        rep.tick(Stage::Growth, 0.9)
-    })?;
+    orient_consistently(
+        &mut all.triangles,
+        &all.front,
+        pos,
+        nbrs,
+        cloud.separated,
+        &mut || rep.tick(Stage::Growth, 0.9),
+    )?;
     Ok(all)
 }
 
@@ -238,11 +243,19 @@ const MAX_VOTE_ELEVATION: f32 = 0.5;
 /// near it — the dot products of the vertex normals of neighbouring points, from neighbours that
 /// lie in the tangent plane — and the patches are flipped along the strongest votes first (a
 /// maximum spanning forest), the largest patch of each group keeping its own orientation.
+///
+/// The two sides of a thin part share no tangent plane, so hardly a vote joins them; each
+/// side's group would keep its own largest patch's guess (or a few stray votes near the rim
+/// would decide), and where the two sides' fronts meet at the part's rim, opposite guesses
+/// leave a crack all along it (60 × 40 plates three spacings thick: one face turned inward,
+/// cracks of up to ~580 edges). The layer split's pairs vote too: the two sides of a part face
+/// away from each other.
 pub(crate) fn orient_consistently(
     tris: &mut [[u32; 3]],
     front: &[u32],
     pos: &[Vec3],
     nbrs: &Neighbours,
+    separated: &crate::layers::Separated,
     tick: &mut dyn FnMut() -> Result<(), Error>,
 ) -> Result<(), Error> {
     let n = pos.len();
@@ -297,6 +310,21 @@ pub(crate) fn orient_consistently(
         }
     }
     tick()?;
+    // The layer pairs vote in the same forest, strongest first: near the rim of a plate three
+    // spacings thick, a few tangent votes from one face to the other (-0.23 in all) came before
+    // the faces' hundred layer pairs, and turned one face against the other.
+    for &(a, b) in separated.pairs() {
+        let (a, b) = (a as usize, b as usize);
+        if a > b || !meshed[a] || !meshed[b] || patch[a] == patch[b] {
+            continue;
+        }
+        let facing = normal[a]
+            .normalize_or_zero()
+            .dot(normal[b].normalize_or_zero());
+        let key = (patch[a].min(patch[b]), patch[a].max(patch[b]));
+        // Facing away from each other is agreement.
+        *votes.entry(key).or_default() -= facing as f64;
+    }
     let mut edges: Vec<((u32, u32), f64)> = votes.into_iter().collect();
     edges.sort_unstable_by(|x, y| y.1.abs().total_cmp(&x.1.abs()).then(x.0.cmp(&y.0)));
     let mut groups = Parity::new(n);

@@ -75,18 +75,17 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
         mesh.triangles.len()
     );
     // The two rims and a few holes (21 before the growth kept split pairs apart, 4 after).
-    assert!(report.boundary_loops <= 6, "{report:?}");
+    assert!(report.boundary_loops <= 4, "{report:?}");
 }
 
-#[test]
-fn a_plate_two_spacings_thick_is_not_bridged_through() {
-    // A 60 × 40 plate 0.6 thick, its faces and rim sampled at random at one density (spacing
-    // ~0.31: the faces are two spacings apart). A neighbourhood there is about as thick as it
-    // is wide, so its least-spread axis is not the plate's normal but tilted across it, and
-    // over that plane the faces' heights showed no gap: most rows kept the other face's points.
-    let mut rng = Rng(17);
-    let (long, wide, thick) = (60.0f32, 40.0f32, 0.6f32);
-    let per_face = 25_000;
+/// A 60 × 40 plate `thick` thick, its faces and rim sampled at random at one density (spacing
+/// ~0.31), the bottom face's points first, then the top face's, then the rim's.
+const PLATE: (f32, f32) = (60.0, 40.0);
+const PLATE_POINTS_PER_FACE: usize = 25_000;
+
+fn plate(thick: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let (long, wide) = PLATE;
+    let per_face = PLATE_POINTS_PER_FACE;
     let mut pts: Vec<[f32; 3]> = (0..2 * per_face)
         .map(|i| {
             let z = if i < per_face { 0.0 } else { thick };
@@ -108,11 +107,42 @@ fn a_plate_two_spacings_thick_is_not_bridged_through() {
         };
         pts.push([x, y, thick * rng.next_f32()]);
     }
+    pts
+}
+
+/// How many of the triangles with all corners on the face at height `z` face up, and how many
+/// down.
+fn facing(pts: &[[f32; 3]], mesh: &lot::Triangulation, z: f32) -> (usize, usize) {
+    let on_face: Vec<f32> = mesh
+        .triangles
+        .iter()
+        .map(|t| t.map(|i| pts[i as usize]))
+        .filter(|p| p.iter().all(|q| q[2] == z))
+        .map(|p| {
+            let (u, v) = (
+                [p[1][0] - p[0][0], p[1][1] - p[0][1]],
+                [p[2][0] - p[0][0], p[2][1] - p[0][1]],
+            );
+            u[0] * v[1] - u[1] * v[0]
+        })
+        .collect();
+    let up = on_face.iter().filter(|&&nz| nz > 0.0).count();
+    (up, on_face.len() - up)
+}
+
+#[test]
+fn a_plate_two_spacings_thick_is_not_bridged_through() {
+    // The faces are two spacings apart. A neighbourhood there is about as thick as it is wide,
+    // so its least-spread axis is not the plate's normal but tilted across it, and over that
+    // plane the faces' heights showed no gap: most rows kept the other face's points.
+    let thick = 0.6f32;
+    let (long, wide) = PLATE;
+    let pts = plate(thick, &mut Rng(17));
     let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
     let report = lot::topology::analyze(pts.len(), &mesh.triangles);
     assert!(report.is_clean(), "{report:?}");
     // Triangles joining the faces more than two spacings in from the rim.
-    let spacing = (long * wide / per_face as f32).sqrt();
+    let spacing = (long * wide / PLATE_POINTS_PER_FACE as f32).sqrt();
     let through = mesh
         .triangles
         .iter()
@@ -137,28 +167,33 @@ fn a_plate_two_spacings_thick_is_not_bridged_through() {
     // patches inward, and the front spread that over 41% of the faces' triangles, with cracks
     // hundreds of edges long where the two orientations met; without those patches, 15% are
     // left turned, on the bottom face, where one front passes through the bridges above.
-    let facing = |z: f32| {
-        let on_face: Vec<f32> = mesh
-            .triangles
-            .iter()
-            .map(|t| t.map(|i| pts[i as usize]))
-            .filter(|p| p.iter().all(|q| q[2] == z))
-            .map(|p| {
-                let (u, v) = (
-                    [p[1][0] - p[0][0], p[1][1] - p[0][1]],
-                    [p[2][0] - p[0][0], p[2][1] - p[0][1]],
-                );
-                u[0] * v[1] - u[1] * v[0]
-            })
-            .collect();
-        let up = on_face.iter().filter(|&&nz| nz > 0.0).count();
-        (up, on_face.len() - up)
-    };
-    let ((top_up, top_down), (bottom_up, bottom_down)) = (facing(thick), facing(0.0));
+    let ((top_up, top_down), (bottom_up, bottom_down)) =
+        (facing(&pts, &mesh, thick), facing(&pts, &mesh, 0.0));
     let turned = top_up.min(top_down) + bottom_up.min(bottom_down);
     let all = top_up + top_down + bottom_up + bottom_down;
     assert!(
         turned * 100 <= 16 * all && (top_up > top_down) != (bottom_up > bottom_down),
         "top face {top_up} up, {top_down} down; bottom face {bottom_up} up, {bottom_down} down"
     );
+}
+
+#[test]
+fn a_plate_three_spacings_thick_faces_out_on_both_sides() {
+    // Its faces share no tangent neighbourhood, so only a few votes across the tiles' seams,
+    // near the rim, tied the orientation of one to the other's, and wrongly (-0.23 in all): the
+    // top face came out turned inward (49,238 of its 49,285 triangles), with two cracks of ~580
+    // edges along the rim where the faces' fronts met facing opposite ways. The layer split's
+    // pairs (a hundred per pair of patches) now vote too: 2 loops, both faces out.
+    let thick = 0.93f32;
+    let pts = plate(thick, &mut Rng(17));
+    let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
+    let report = lot::topology::analyze(pts.len(), &mesh.triangles);
+    assert!(report.is_clean(), "{report:?}");
+    let ((top_up, top_down), (bottom_up, bottom_down)) =
+        (facing(&pts, &mesh, thick), facing(&pts, &mesh, 0.0));
+    assert!(
+        top_down * 100 <= top_up && bottom_up * 100 <= bottom_down,
+        "top face {top_up} up, {top_down} down; bottom face {bottom_up} up, {bottom_down} down"
+    );
+    assert!(report.boundary_loops <= 4, "{report:?}");
 }

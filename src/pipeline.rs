@@ -239,11 +239,11 @@ fn run_stages(
     clock.lap(Stage::Holes);
 
     rep.force(Stage::Finish, 0.0)?;
-    let boundary_loops = holes::front_loops(&b).len();
-    let on_front: Vec<bool> = (0..pos.len() as u32).map(|v| b.mesh.on_front(v)).collect();
+    let loops = holes::front_loops(&b);
+    let boundary_loops = loops.len();
     let mut tris = b.mesh.live_triangles();
     rep.tick(Stage::Finish, 0.2)?;
-    let components = orient_closed_components(&pos, &mut tris, &on_front);
+    let components = orient_components_outward(&pos, &mut tris, &loops);
     rep.tick(Stage::Finish, 0.5)?;
     debug_assert!(
         topology::analyze(pos.len(), &tris).is_clean(),
@@ -504,33 +504,195 @@ fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
     })
 }
 
-/// Flips every closed component whose signed volume is negative, so closed surfaces face out;
-/// returns the number of components. A component is closed when none of its vertices is on the
-/// front, which the growth already knows.
-fn orient_closed_components(pos: &[Vec3], tris: &mut [[u32; 3]], on_front: &[bool]) -> usize {
+/// A component with holes faces outward when the holes' caps (fans from each loop's centroid)
+/// are at most this share of its area: a closed surface with a few gaps (a thin plate whose
+/// corners stayed open, a scan with holes in it) has an inside all the same.
+const NEARLY_CLOSED_CAPS: f64 = 0.1;
+/// ... and when the volume the caps enclose with it is this many times what the caps
+/// themselves add or take (measured from the component's centroid): an open sheet encloses
+/// next to nothing, whatever way it faces.
+const NEARLY_CLOSED_VOLUME: f64 = 4.0;
+
+/// Flips every component whose enclosed volume is negative, so that closed surfaces and
+/// surfaces closed but for a few holes (see `NEARLY_CLOSED_CAPS`) face out; returns the number
+/// of components. `loops` are the front loops in front order (the reverse of their triangles'
+/// edges). An open surface keeps the orientation the growth gave it.
+fn orient_components_outward(pos: &[Vec3], tris: &mut [[u32; 3]], loops: &[Vec<u32>]) -> usize {
     let n = pos.len();
     let mut sets = UnionFind::new(n);
     for t in tris.iter() {
         sets.union(t[0], t[1]);
         sets.union(t[1], t[2]);
     }
-    let mut open = vec![false; n];
-    let mut volume = vec![0f64; n];
     let mut is_root = vec![false; n];
+    let mut centroid = vec![(glam::DVec3::ZERO, 0usize); n];
     for t in tris.iter() {
         let r = sets.find(t[0]) as usize;
         is_root[r] = true;
-        let [a, b, c] = t.map(|v| pos[v as usize].as_dvec3());
+        let e = &mut centroid[r];
+        e.0 += t
+            .iter()
+            .map(|&v| pos[v as usize].as_dvec3())
+            .sum::<glam::DVec3>();
+        e.1 += 3;
+    }
+    let origin = |r: usize| centroid[r].0 / centroid[r].1.max(1) as f64;
+    let mut volume = vec![0f64; n];
+    let mut area = vec![0f64; n];
+    for t in tris.iter() {
+        let r = sets.find(t[0]) as usize;
+        let o = origin(r);
+        let [a, b, c] = t.map(|v| pos[v as usize].as_dvec3() - o);
         volume[r] += a.dot(b.cross(c));
-        if t.iter().any(|&v| on_front[v as usize]) {
-            open[r] = true;
+        area[r] += (b - a).cross(c - a).length();
+    }
+    // The caps: a loop's front edge u → next(u) is its triangle's edge next(u) → u reversed,
+    // so the fan (centre, u, next(u)) continues the component's orientation.
+    let mut cap_volume = vec![0f64; n];
+    let mut cap_area = vec![0f64; n];
+    let mut open = vec![false; n];
+    for lp in loops.iter().filter(|lp| !lp.is_empty()) {
+        let r = sets.find(lp[0]) as usize;
+        open[r] = true;
+        let o = origin(r);
+        let at = |v: u32| pos[v as usize].as_dvec3() - o;
+        let centre = lp.iter().map(|&v| at(v)).sum::<glam::DVec3>() / lp.len() as f64;
+        let mut cap = 0.0;
+        for (i, &v) in lp.iter().enumerate() {
+            let (u, w) = (at(v), at(lp[(i + 1) % lp.len()]));
+            cap += centre.dot(u.cross(w));
+            cap_area[r] += (u - centre).cross(w - centre).length();
         }
+        volume[r] += cap;
+        cap_volume[r] += cap.abs();
     }
     for t in tris.iter_mut() {
         let r = sets.find(t[0]) as usize;
-        if !open[r] && volume[r] < 0.0 {
+        let nearly_closed = cap_area[r] <= NEARLY_CLOSED_CAPS * area[r]
+            && volume[r].abs() >= NEARLY_CLOSED_VOLUME * cap_volume[r];
+        if (!open[r] || nearly_closed) && volume[r] < 0.0 {
             t.swap(1, 2);
         }
     }
     is_root.iter().filter(|&&r| r).count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A UV sphere of unit radius facing outward: `rings` rings of `segments` points between
+    /// two poles (point 0 the north pole, the last the south one); only the rings down to polar
+    /// angle `down_to` (radians) and the faces between them when it stops short of the south.
+    fn uv_sphere(rings: usize, segments: usize, down_to: f32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let mut pos = vec![Vec3::Z];
+        for j in 1..=rings {
+            let theta = std::f32::consts::PI * j as f32 / (rings + 1) as f32;
+            for i in 0..segments {
+                let phi = std::f32::consts::TAU * i as f32 / segments as f32;
+                pos.push(Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.sin() * phi.sin(),
+                    theta.cos(),
+                ));
+            }
+        }
+        pos.push(-Vec3::Z);
+        let ring = |j: usize, i: usize| (1 + (j - 1) * segments + i % segments) as u32;
+        let mut tris = Vec::new();
+        for i in 0..segments {
+            tris.push([0, ring(1, i), ring(1, i + 1)]);
+        }
+        let last = (1..=rings)
+            .take_while(|&j| std::f32::consts::PI * j as f32 / (rings + 1) as f32 <= down_to)
+            .last()
+            .unwrap_or(1);
+        for j in 1..last {
+            for i in 0..segments {
+                tris.push([ring(j, i), ring(j + 1, i), ring(j + 1, i + 1)]);
+                tris.push([ring(j, i), ring(j + 1, i + 1), ring(j, i + 1)]);
+            }
+        }
+        if last == rings {
+            let south = (pos.len() - 1) as u32;
+            for i in 0..segments {
+                tris.push([south, ring(rings, i + 1), ring(rings, i)]);
+            }
+        }
+        (pos, tris)
+    }
+
+    /// The front loops of a mesh, in front order (each boundary edge of a triangle reversed).
+    fn loops_of(n: usize, tris: &[[u32; 3]]) -> Vec<Vec<u32>> {
+        let edges: std::collections::HashSet<(u32, u32)> = tris
+            .iter()
+            .flat_map(|t| (0..3).map(move |i| (t[i], t[(i + 1) % 3])))
+            .collect();
+        let mut next = vec![NONE; n];
+        for &(a, b) in &edges {
+            if !edges.contains(&(b, a)) {
+                next[b as usize] = a;
+            }
+        }
+        let mut seen = vec![false; n];
+        let mut loops = Vec::new();
+        for s in 0..n {
+            if next[s] == NONE || seen[s] {
+                continue;
+            }
+            let (mut lp, mut v) = (Vec::new(), s as u32);
+            while !seen[v as usize] {
+                seen[v as usize] = true;
+                lp.push(v);
+                v = next[v as usize];
+            }
+            loops.push(lp);
+        }
+        loops
+    }
+
+    fn outward(pos: &[Vec3], tris: &[[u32; 3]]) -> bool {
+        tris.iter().all(|t| {
+            let [a, b, c] = t.map(|v| pos[v as usize]);
+            (b - a).cross(c - a).dot(a + b + c) > 0.0
+        })
+    }
+
+    fn turned(tris: &[[u32; 3]]) -> Vec<[u32; 3]> {
+        tris.iter().map(|t| [t[0], t[2], t[1]]).collect()
+    }
+
+    #[test]
+    fn a_closed_surface_turned_inward_is_turned_out() {
+        let (pos, tris) = uv_sphere(12, 16, std::f32::consts::PI);
+        let mut inward = turned(&tris);
+        let loops = loops_of(pos.len(), &inward);
+        assert!(loops.is_empty());
+        assert_eq!(orient_components_outward(&pos, &mut inward, &loops), 1);
+        assert!(outward(&pos, &inward));
+    }
+
+    #[test]
+    fn a_surface_closed_but_for_a_small_hole_is_turned_out() {
+        let (pos, tris) = uv_sphere(12, 16, std::f32::consts::PI);
+        assert!(outward(&pos, &tris));
+        // Without the north pole's fan: a hole of about 1.5% of the sphere's area.
+        let mut inward = turned(&tris[16..]);
+        let loops = loops_of(pos.len(), &inward);
+        assert_eq!(loops.len(), 1);
+        orient_components_outward(&pos, &mut inward, &loops);
+        assert!(outward(&pos, &inward));
+    }
+
+    #[test]
+    fn an_open_surface_keeps_its_orientation() {
+        // A hemisphere encloses as much as the cap over its rim: it faces either way.
+        let (pos, tris) = uv_sphere(11, 16, std::f32::consts::FRAC_PI_2);
+        assert!(outward(&pos, &tris));
+        let mut inward = turned(&tris);
+        let loops = loops_of(pos.len(), &inward);
+        assert_eq!(loops.len(), 1);
+        orient_components_outward(&pos, &mut inward, &loops);
+        assert_eq!(inward, turned(&tris));
+    }
 }

@@ -175,3 +175,42 @@ fn beethoven_merges_its_134_exact_duplicates() {
     let mesh = triangulate(&pts, &Params::default()).unwrap();
     assert_eq!(mesh.summary.merged_duplicates, 134);
 }
+
+/// The volume a mesh encloses, from its vertices' centroid (a mesh with holes encloses it
+/// nearly all the same when the holes are small).
+fn enclosed_volume(pts: &[[f32; 3]], mesh: &lot::Triangulation) -> f64 {
+    let centre = mesh
+        .triangles
+        .iter()
+        .flatten()
+        .map(|&i| glam::DVec3::from(pts[i as usize].map(f64::from)))
+        .sum::<glam::DVec3>()
+        / (3 * mesh.triangles.len()).max(1) as f64;
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| glam::DVec3::from(pts[i as usize].map(f64::from)) - centre);
+            a.dot(b.cross(c)) / 6.0
+        })
+        .sum()
+}
+
+/// Models closed but for a few holes face outward, as closed ones do: the Stanford bunny,
+/// whose five true holes kept it from counting as closed, came out inside out (its largest
+/// tile patch's seed guessed inward), now the caps over its holes close it for the test.
+#[test]
+fn models_with_a_few_holes_face_outward() {
+    for name in [
+        "stanford_bunny_35947",
+        "horse_48485",
+        "cgal_oni_1435",
+        "paper_beethoven_2655",
+    ] {
+        let Some(path) = shared_cloud(name) else {
+            continue;
+        };
+        let (pts, mesh, _) = run(&path);
+        let volume = enclosed_volume(&pts, &mesh);
+        assert!(volume > 0.0, "{name}: encloses {volume}, inside out");
+    }
+}

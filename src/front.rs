@@ -17,6 +17,19 @@ use crate::unionfind::UnionFind;
 use glam::Vec3;
 use std::collections::VecDeque;
 
+/// A short front loop rings a tube when the triangles along it face, on average, no more
+/// across the loop's plane than this (cos 70°): around a hole they face across it (0.8–1 on
+/// the raw bunny scans' holes), around a tube along it (torus rings: 0.2–0.26).
+const RING_MAX_ACROSS: f32 = 0.35;
+/// ... and when they face away from the loop's centre (or all towards it), on average, by at
+/// least this (cos 37°): a ring's triangles are the tube's, which face away from its axis
+/// (torus rings 2–3 spacings in radius: 0.88–0.95; crumpled loops of the raw bunny scans:
+/// up to 0.73).
+const RING_MIN_OUTWARD: f32 = 0.8;
+/// ... and when it has at least this many edges: a tube is meshed only if it is some spacings
+/// round.
+const RING_MIN_EDGES: usize = 6;
+
 /// Largest angle allowed in the second triangle of a gluing patch (the ear that keeps the
 /// glued vertex manifold): it is not chosen by the rules, so it gets this shape bound instead.
 const MAX_EAR_ANGLE_DEG: f32 = 150.0;
@@ -993,34 +1006,68 @@ impl<'a> Builder<'a> {
     }
 
     /// Whether gluing front vertex `c` to the front edge at `u` would join two different front
-    /// loops of one component, one of them short. Gluing within one loop splits it (a hole
-    /// closes off); gluing two components joins them; but joining two loops of one component
-    /// adds a handle to the surface. A closed surface of genus g needs 2g such joins, between
-    /// loops that wrap around it (long ones: the kitten's are ~32 edges); a loop no longer than
-    /// the holes the filler closes is a hole left where fronts met, and attaching it to another
-    /// loop is the tunnel of topological noise, so it is refused and the hole is left to the
-    /// hole filling.
+    /// loops of one component, one of them a short loop around a hole. Gluing within one loop
+    /// splits it (a hole closes off); gluing two components joins them; but joining two loops
+    /// of one component adds a handle to the surface. A closed surface of genus g needs 2g such
+    /// joins, between loops that wrap around it: long ones (the kitten's are ~32 edges), or,
+    /// around a tube a few spacings thin, short ones that ring the tube. A loop no longer than
+    /// the holes the filler closes that spans its surface like a hole (see `rings_a_tube`) is
+    /// a hole left where fronts met, and attaching it to another loop is the tunnel of
+    /// topological noise, so it is refused and the hole is left to the hole filling.
     fn glue_adds_a_handle(&mut self, u: u32, c: u32) -> bool {
         if self.components.find(u) != self.components.find(c) {
             return false;
         }
-        let next = &self.mesh.next;
         let bound = self.hole_edges.max(3);
-        // Whether the loop through `from` closes within the bound without passing `other`.
-        let short_without = |from: u32, other: u32| {
+        // The loop through `from` if it closes within the bound without passing `other`.
+        let short_without = |b: &Self, from: u32, other: u32| {
+            let next = &b.mesh.next;
+            let mut lp = vec![from];
             let mut x = next[from as usize];
             for _ in 0..bound {
                 if x == other || x == NONE {
-                    return false;
+                    return None;
                 }
                 if x == from {
-                    return true;
+                    return Some(lp);
                 }
+                lp.push(x);
                 x = next[x as usize];
             }
-            false
+            None
         };
-        short_without(u, c) || short_without(c, u)
+        [(u, c), (c, u)].into_iter().any(|(from, other)| {
+            short_without(self, from, other).is_some_and(|lp| !self.rings_a_tube(&lp))
+        })
+    }
+
+    /// Whether front loop `lp` rings a tube rather than bounds a hole: the triangles along a
+    /// hole lie across the plane the loop spans (its Newell normal is theirs, about), those
+    /// along a ring around a tube lie along it (their normals point away from the tube's
+    /// axis, which is the ring's normal). A torus two to three spacings thin was left with an
+    /// annulus open around its tube, between two such rings the growth would not join.
+    fn rings_a_tube(&self, lp: &[u32]) -> bool {
+        if lp.len() < RING_MIN_EDGES {
+            return false;
+        }
+        let p: Vec<Vec3> = lp.iter().map(|&v| self.pos[v as usize]).collect();
+        let axis = crate::loop_triangulation::newell_normal(&p);
+        if axis == Vec3::ZERO {
+            return false;
+        }
+        let centre = p.iter().copied().sum::<Vec3>() / p.len() as f32;
+        let (mut across, mut outward) = (0.0f32, 0.0f32);
+        for (&v, &at) in lp.iter().zip(&p) {
+            let t = self.mesh.front_tri[v as usize];
+            if t == NONE {
+                return false;
+            }
+            let normal = self.mesh.normals[t as usize];
+            across += normal.dot(axis).abs();
+            outward += normal.dot((at - centre).normalize_or_zero());
+        }
+        let n = lp.len() as f32;
+        across / n < RING_MAX_ACROSS && (outward / n).abs() > RING_MIN_OUTWARD
     }
 
     /// Grows the current front to exhaustion in three passes: the paper's rules, then the

@@ -98,6 +98,26 @@ fn a_random_sampling_of_a_knotted_tube_comes_out_closed() {
     assert!(report.boundary_loops <= 2, "{report:?}");
 }
 
+#[test]
+fn a_thin_knotted_tube_comes_out_closed() {
+    // The same knot as a tube about 12 spacings round. Where the front met itself around the
+    // tube, the gap left was an annulus between two short loops ringing the tube, and the growth
+    // would not join them: the join of two short loops of one component adds a handle, which
+    // it refuses (that is a tunnel of topological noise where the loops are holes); a loop that
+    // rings a tube is no hole (its triangles face away from its centre, along its plane).
+    for seed in [5, 6] {
+        let points = knotted_tube(10_500, 0.06, &mut Rng(seed));
+        let mesh = triangulate(&points, &Params::default()).expect("triangulates");
+        let report = assert_clean(&points, &mesh);
+        assert_eq!(report.components, 1, "seed {seed}: {report:?}");
+        // A closed tube is a torus: genus one, whatever small holes are left in it (two rings
+        // around the tube, before, left a cylinder of genus zero).
+        let genus = (2 - report.euler_characteristic - report.boundary_loops as i64) / 2;
+        assert_eq!(genus, 1, "seed {seed}: {report:?}");
+        assert!(report.boundary_loops <= 2, "seed {seed}: {report:?}");
+    }
+}
+
 /// A unit sphere seen by six scans, as a raw multi-scan cloud is: each scan samples at random
 /// the part of the sphere facing it, with radial noise of a tenth of the spacing, and is
 /// misregistered by a shift of 0.3 spacing, so that where scans overlap the points form

@@ -524,57 +524,84 @@ fn orient_components_outward(pos: &[Vec3], tris: &mut [[u32; 3]], loops: &[Vec<u
         sets.union(t[0], t[1]);
         sets.union(t[1], t[2]);
     }
-    let mut is_root = vec![false; n];
-    let mut centroid = vec![(glam::DVec3::ZERO, 0usize); n];
+    // Components numbered in order of their first triangle; the sums below are kept per
+    // component, not per point (a cloud of ten million points has a few hundred at most).
+    let mut number = vec![NONE; n];
+    let mut components = 0usize;
+    let mut of: Vec<u32> = Vec::with_capacity(tris.len());
     for t in tris.iter() {
         let r = sets.find(t[0]) as usize;
-        is_root[r] = true;
-        let e = &mut centroid[r];
-        e.0 += t
+        if number[r] == NONE {
+            number[r] = components as u32;
+            components += 1;
+        }
+        of.push(number[r]);
+    }
+    #[derive(Clone, Default)]
+    struct Sums {
+        corners: glam::DVec3,
+        count: usize,
+        volume: f64,
+        area: f64,
+        cap_volume: f64,
+        cap_area: f64,
+        open: bool,
+    }
+    let mut sums = vec![Sums::default(); components];
+    for (t, &c) in tris.iter().zip(&of) {
+        let s = &mut sums[c as usize];
+        s.corners += t
             .iter()
             .map(|&v| pos[v as usize].as_dvec3())
             .sum::<glam::DVec3>();
-        e.1 += 3;
+        s.count += 3;
     }
-    let origin = |r: usize| centroid[r].0 / centroid[r].1.max(1) as f64;
-    let mut volume = vec![0f64; n];
-    let mut area = vec![0f64; n];
-    for t in tris.iter() {
-        let r = sets.find(t[0]) as usize;
-        let o = origin(r);
-        let [a, b, c] = t.map(|v| pos[v as usize].as_dvec3() - o);
-        volume[r] += a.dot(b.cross(c));
-        area[r] += (b - a).cross(c - a).length();
+    let origins: Vec<glam::DVec3> = sums
+        .iter()
+        .map(|s| s.corners / s.count.max(1) as f64)
+        .collect();
+    for (t, &c) in tris.iter().zip(&of) {
+        let o = origins[c as usize];
+        let [a, b, d] = t.map(|v| pos[v as usize].as_dvec3() - o);
+        let s = &mut sums[c as usize];
+        s.volume += a.dot(b.cross(d));
+        s.area += (b - a).cross(d - a).length();
     }
     // The caps: a loop's front edge u → next(u) is its triangle's edge next(u) → u reversed,
     // so the fan (centre, u, next(u)) continues the component's orientation.
-    let mut cap_volume = vec![0f64; n];
-    let mut cap_area = vec![0f64; n];
-    let mut open = vec![false; n];
     for lp in loops.iter().filter(|lp| !lp.is_empty()) {
-        let r = sets.find(lp[0]) as usize;
-        open[r] = true;
-        let o = origin(r);
+        let c = number[sets.find(lp[0]) as usize];
+        if c == NONE {
+            continue;
+        }
+        let o = origins[c as usize];
+        let s = &mut sums[c as usize];
+        s.open = true;
         let at = |v: u32| pos[v as usize].as_dvec3() - o;
         let centre = lp.iter().map(|&v| at(v)).sum::<glam::DVec3>() / lp.len() as f64;
         let mut cap = 0.0;
         for (i, &v) in lp.iter().enumerate() {
             let (u, w) = (at(v), at(lp[(i + 1) % lp.len()]));
             cap += centre.dot(u.cross(w));
-            cap_area[r] += (u - centre).cross(w - centre).length();
+            s.cap_area += (u - centre).cross(w - centre).length();
         }
-        volume[r] += cap;
-        cap_volume[r] += cap.abs();
+        s.volume += cap;
+        s.cap_volume += cap.abs();
     }
-    for t in tris.iter_mut() {
-        let r = sets.find(t[0]) as usize;
-        let nearly_closed = cap_area[r] <= NEARLY_CLOSED_CAPS * area[r]
-            && volume[r].abs() >= NEARLY_CLOSED_VOLUME * cap_volume[r];
-        if (!open[r] || nearly_closed) && volume[r] < 0.0 {
+    let flip: Vec<bool> = sums
+        .iter()
+        .map(|s| {
+            let nearly_closed = s.cap_area <= NEARLY_CLOSED_CAPS * s.area
+                && s.volume.abs() >= NEARLY_CLOSED_VOLUME * s.cap_volume;
+            (!s.open || nearly_closed) && s.volume < 0.0
+        })
+        .collect();
+    for (t, &c) in tris.iter_mut().zip(&of) {
+        if flip[c as usize] {
             t.swap(1, 2);
         }
     }
-    is_root.iter().filter(|&&r| r).count()
+    components
 }
 
 #[cfg(test)]

@@ -310,9 +310,10 @@ pub(crate) fn orient_consistently(
         }
     }
     tick()?;
-    // The layer pairs vote in the same forest, strongest first: near the rim of a plate three
-    // spacings thick, a few tangent votes from one face to the other (-0.23 in all) came before
-    // the faces' hundred layer pairs, and turned one face against the other.
+    // The layer pairs add their votes to the tangent ones of the same pair of patches: near
+    // the rim of a plate three spacings thick, a few tangent votes from one face to the other
+    // (-0.23 in all) alone tied the faces, and turned one against the other; the faces'
+    // hundred layer pairs outweigh them.
     for &(a, b) in separated.pairs() {
         let (a, b) = (a as usize, b as usize);
         if a > b || !meshed[a] || !meshed[b] || patch[a] == patch[b] {

@@ -67,7 +67,7 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
         let Some(path) = shared_cloud(name) else {
             continue;
         };
-        let (_, mesh, report) = run(&path);
+        let (pts, mesh, report) = run(&path);
         eprintln!(
             "{name}: {} triangles, {} loops, {} components",
             mesh.triangles.len(),
@@ -80,6 +80,11 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
             "{name}: used {}",
             used_share(&mesh)
         );
+        // Models closed but for a few holes face outward, as closed ones do: the Stanford
+        // bunny, whose five true holes kept it from counting as closed, came out inside out
+        // (its largest tile patch's seed guessed inward); the caps over its holes close it now.
+        let volume = enclosed_volume(&pts, &mesh);
+        assert!(volume > 0.0, "{name}: encloses {volume}, inside out");
     }
 }
 
@@ -193,24 +198,4 @@ fn enclosed_volume(pts: &[[f32; 3]], mesh: &lot::Triangulation) -> f64 {
             a.dot(b.cross(c)) / 6.0
         })
         .sum()
-}
-
-/// Models closed but for a few holes face outward, as closed ones do: the Stanford bunny,
-/// whose five true holes kept it from counting as closed, came out inside out (its largest
-/// tile patch's seed guessed inward), now the caps over its holes close it for the test.
-#[test]
-fn models_with_a_few_holes_face_outward() {
-    for name in [
-        "stanford_bunny_35947",
-        "horse_48485",
-        "cgal_oni_1435",
-        "paper_beethoven_2655",
-    ] {
-        let Some(path) = shared_cloud(name) else {
-            continue;
-        };
-        let (pts, mesh, _) = run(&path);
-        let volume = enclosed_volume(&pts, &mesh);
-        assert!(volume > 0.0, "{name}: encloses {volume}, inside out");
-    }
 }

@@ -1208,23 +1208,26 @@ pub(crate) struct TinyCloud {
 #[cfg(test)]
 impl TinyCloud {
     pub(crate) fn new(pos: &[Vec3]) -> TinyCloud {
+        TinyCloud::with_k(pos, pos.len() - 1)
+    }
+
+    /// A cloud whose rows hold only the `k` nearest points (ties by index).
+    pub(crate) fn with_k(pos: &[Vec3], k: usize) -> TinyCloud {
         let n = pos.len() as u32;
-        // Every other point, nearest first (ties by index), as `knn` gives them.
+        // The nearest first (ties by index), as `knn` gives them.
         let ids = (0..n)
             .flat_map(|i| {
                 let mut row: Vec<u32> = (0..n).filter(|&j| j != i).collect();
                 let d = |j: u32| pos[i as usize].distance_squared(pos[j as usize]);
                 row.sort_by(|&x, &y| d(x).total_cmp(&d(y)).then(x.cmp(&y)));
+                row.truncate(k);
                 row
             })
             .collect();
         TinyCloud {
             pos: pos.to_vec(),
             exact: pos.iter().map(|p| p.as_dvec3()).collect(),
-            nbrs: Neighbours {
-                k: pos.len() - 1,
-                ids,
-            },
+            nbrs: Neighbours { k, ids },
             alive: vec![true; pos.len()],
         }
     }

@@ -25,6 +25,12 @@ const MAX_HOLE_ANGLE_DEG: f32 = 150.0;
 /// wide) would need longer ones. At 1 the small loops of random samplings stay open (igea 1M:
 /// 1427 loops against 230); without a bound the bunny's base holes were bridged.
 const HOLE_EDGE_REACH: f32 = 1.25;
+/// Loops of at most this many edges take new edges of any reach (within `MAX_DIAGONAL_RATIO`
+/// of their mean edge): each loop edge is itself within the fillers' reach, so the diagonal of
+/// a quadrilateral spans at most two reaches and no opening wider than that can hide behind
+/// one. The loops this closes are empty spots of a random sampling whose diagonals are just
+/// beyond the bound (igea 1M: four flat quadrilaterals, diagonals 1.29–1.42 k-nearest radii).
+const ANY_REACH_LOOP_EDGES: usize = 4;
 /// Folds allowed between a hole triangle and its neighbours: looser than the growth rule, since
 /// a hole on a curved part must bend to close.
 const MAX_HOLE_FOLD_DEG: f32 = 80.0;
@@ -306,7 +312,7 @@ fn fill_around_points(b: &mut Builder, lp: &[u32], free: &[u32], covering: Cover
     }
     let blocker = b.last_blocker;
     let mut lp = lp.to_vec();
-    let limits = hole_limits(covering);
+    let limits = hole_limits(covering, &lp);
     let first = b.mesh.tris.len();
     let mut moves: Vec<(f32, usize, usize)> = Vec::new();
     while !inner.is_empty() {
@@ -561,6 +567,7 @@ fn triangulate_loop_with(
     }
     let p: Vec<glam::Vec3> = lp.iter().map(|&v| b.pos[v as usize]).collect();
     let max_edge = max_diagonal(b, lp);
+    let reach = hole_reach(lp);
     let across: Vec<Option<glam::Vec3>> = (0..n)
         .map(|i| {
             let (u, v) = (lp[i], lp[(i + 1) % n]);
@@ -592,14 +599,15 @@ fn triangulate_loop_with(
         };
         let edge_ok = |i: usize, j: usize| {
             p[i].distance(p[j]) <= max_edge
-                && b.within_reach_by(lp[i], lp[j], HOLE_EDGE_REACH)
+                && b.within_reach_by(lp[i], lp[j], reach)
                 && !b.mesh.edge_exists(lp[i], lp[j])
         };
         let Some(fill) = best_triangulation_with(&p, &bounds, edge_ok, scratch) else {
             continue;
         };
         let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
-        let limits = hole_limits(covering).crease_folds_if_at_least(fill.smallest_angle, shaped_at);
+        let limits =
+            hole_limits(covering, lp).crease_folds_if_at_least(fill.smallest_angle, shaped_at);
         if b.patch_is_valid(&patch, limits) {
             b.add_patch(&patch);
             return true;
@@ -617,7 +625,7 @@ fn fill_around_a_point(b: &mut Builder, lp: &[u32], free: &[u32], covering: Cove
         .map(|&x| (b.pos[x as usize].distance_squared(centre), x))
         .collect();
     inner.sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
-    let limits = hole_limits(covering);
+    let limits = hole_limits(covering, lp);
     for &(_, x) in inner.iter().take(3) {
         let fan: Vec<[u32; 3]> = (0..lp.len())
             .map(|i| [lp[i], lp[(i + 1) % lp.len()], x])
@@ -643,7 +651,7 @@ fn fill_around_a_point(b: &mut Builder, lp: &[u32], free: &[u32], covering: Cove
 /// → 2588 loops (CGAL's advancing front 3309), 3520 → 3382 unused points; the multi-scan
 /// sphere 1745 → 1316 (CGAL 1481); Beethoven 14 → 12, oni 6 → 5; the true holes of the bunny
 /// and the half sphere stay open.
-fn hole_limits(covering: Covering) -> PatchLimits {
+fn hole_limits(covering: Covering, lp: &[u32]) -> PatchLimits {
     let guarded = covering == Covering::Refused;
     PatchLimits {
         cos_fold: MAX_HOLE_FOLD_DEG.to_radians().cos(),
@@ -653,8 +661,17 @@ fn hole_limits(covering: Covering) -> PatchLimits {
         wide_guard: true,
         guard_stacking: !guarded,
         keep_layers_apart: !guarded,
-        edge_reach: HOLE_EDGE_REACH,
+        edge_reach: hole_reach(lp),
         corners_in_sectors: guarded,
+    }
+}
+
+/// How far the new edges of a fill of loop `lp` may reach, in k-nearest radii.
+fn hole_reach(lp: &[u32]) -> f32 {
+    if lp.len() <= ANY_REACH_LOOP_EDGES {
+        f32::INFINITY
+    } else {
+        HOLE_EDGE_REACH
     }
 }
 
@@ -668,7 +685,7 @@ fn close_loop(b: &mut Builder, mut lp: Vec<u32>, trial: bool, covering: Covering
             b.add_patch(&[t]);
         }
     };
-    let limits = hole_limits(covering);
+    let limits = hole_limits(covering, &lp);
     let max_angle = MAX_HOLE_ANGLE_DEG.to_radians();
     let max_edge = max_diagonal(b, &lp);
     while lp.len() >= 3 {
@@ -807,6 +824,42 @@ mod tests {
         assert!(!front_loops(&b)[0].contains(&0));
     }
 
+    /// The unit grid of `the_loop_filler_closes_over_a_free_point_only_when_allowed` without
+    /// the free point, and rows of the 4 nearest points: the square hole's diagonals (√2) reach
+    /// beyond 1.25 k-nearest radii (1), as the empty spots of a random sampling do, yet a
+    /// quadrilateral's edges bound it: it closes.
+    #[test]
+    fn a_quadrilateral_hole_closes_beyond_the_fillers_reach() {
+        let pos: Vec<Vec3> = (0..16)
+            .map(|i| Vec3::new((i % 4) as f32, (i / 4) as f32, 0.0))
+            .collect();
+        let cloud = TinyCloud::with_k(&pos, 4);
+        let mut b = cloud.builder();
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        b.insert_grown(&grid_without_its_centre(), &mut rep, 0.0)
+            .unwrap();
+        let square = [5, 6, 10, 9];
+        assert!(!b.within_reach_by(5, 10, HOLE_EDGE_REACH));
+        assert!(front_loops(&b).contains(&square.to_vec()));
+        assert!(triangulate_loop(&mut b, &square, Covering::Refused));
+        assert!(!front_loops(&b).iter().any(|lp| lp.contains(&5)));
+        assert_eq!(canonical_triangles(&b.mesh).len(), 18);
+    }
+
+    /// The triangles of a 3 × 3 grid of unit squares (points `y * 4 + x`) but its centre square.
+    fn grid_without_its_centre() -> Vec<[u32; 3]> {
+        let mut grid = Vec::new();
+        for (x, y) in (0..3u32).flat_map(|y| (0..3u32).map(move |x| (x, y))) {
+            if (x, y) != (1, 1) {
+                let a = y * 4 + x;
+                grid.push([a, a + 1, a + 5]);
+                grid.push([a, a + 5, a + 4]);
+            }
+        }
+        grid
+    }
+
     /// A unit square hole in a 3 × 3 grid over a free point a little below its centre (a
     /// point of a second scan layer): either triangulation of the square lies over it, so under
     /// the covering guard the whole-loop filler refuses both; allowed to cover free points, it
@@ -819,17 +872,10 @@ mod tests {
         pos.push(Vec3::new(1.5, 1.5, -0.05)); // 16
         let cloud = TinyCloud::new(&pos);
         let mut b = cloud.builder();
-        let mut grid = Vec::new();
-        for (x, y) in (0..3u32).flat_map(|y| (0..3u32).map(move |x| (x, y))) {
-            if (x, y) != (1, 1) {
-                let a = y * 4 + x;
-                grid.push([a, a + 1, a + 5]);
-                grid.push([a, a + 5, a + 4]);
-            }
-        }
         let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
         let mut rep = Reporter::new(&mut cb);
-        b.insert_grown(&grid, &mut rep, 0.0).unwrap();
+        b.insert_grown(&grid_without_its_centre(), &mut rep, 0.0)
+            .unwrap();
         let square = [5, 6, 10, 9];
         assert!(front_loops(&b).contains(&square.to_vec()));
         assert!(!triangulate_loop(&mut b, &square, Covering::Refused));

@@ -100,14 +100,15 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// the growth refusing stacked triangles igea 1M, a random sampling, from 178 loops and 27
 /// unused to 6 and 16; the covered points' fans folding as far as the crease pass unless they
 /// hold a sliver, the horse to 8 unused, igea 1M to 14, the bunny to 0; the last hole sweeps
-/// judging fills by the stacking guard rather than the free sectors igea 1M to 5 loops): more is
-/// a regression.
+/// judging fills by the stacking guard rather than the free sectors igea 1M to 5 loops; the
+/// quadrilateral holes let their diagonals reach past the fillers' bound, igea 1M to 1): more
+/// is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
         ("horse_48485", 8, 8),
         ("igea_134345", 1, 0),
-        ("igea_1M_sampled", 5, 14),
+        ("igea_1M_sampled", 1, 14),
         // The truth's own five, the holes in its base (one point more unused since the growth
         // keeps the layer split's pairs apart: its base folds back there).
         ("stanford_bunny_35947", 5, 1),
@@ -149,10 +150,11 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // the free sectors (2588 and 3382 before the split looked at thick neighbourhoods' nearest
     // points; 2589, 3384 and 15 components before the tiles' patches of fewer than k points
     // were left to the seam growth, which took the outdoor scan's boundary edges down by 15%
-    // and fixed the plate of `regress_parallel_sheets_stitched`).
-    assert!(report.boundary_loops <= 2593, "{report:?}");
+    // and fixed the plate of `regress_parallel_sheets_stitched`; 2593 and 3430 before the
+    // quadrilateral holes let their diagonals reach past the fillers' bound).
+    assert!(report.boundary_loops <= 2591, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 3430,
+        mesh.summary.unused_points <= 3433,
         "{} points unused",
         mesh.summary.unused_points
     );

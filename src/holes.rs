@@ -478,22 +478,29 @@ fn repair_and_fill(
     let mut removed = false;
     // At most one point may be freed: the fan around a point re-meshes one, not two.
     let mut freed = 0;
-    for t in doomed {
-        let tri = b.mesh.tris[t as usize];
-        if tri[0] == NONE {
-            continue;
-        }
-        let frees = tri
-            .iter()
-            .filter(|&&v| b.mesh.triangles_at(v).take(2).count() == 1)
-            .count();
-        if freed + frees > 1 {
-            continue;
-        }
-        if b.mesh.remove_triangle(t) {
-            freed += frees;
-            removed = true;
-            touched.extend_from_slice(&tri);
+    // A triangle inside the mesh can go only once the front reaches it (its corners would
+    // split into bowties otherwise): the removals repeat while the front opens up to more.
+    let mut progress = true;
+    while progress {
+        progress = false;
+        for &t in &doomed {
+            let tri = b.mesh.tris[t as usize];
+            if tri[0] == NONE {
+                continue;
+            }
+            let frees = tri
+                .iter()
+                .filter(|&&v| b.mesh.triangles_at(v).take(2).count() == 1)
+                .count();
+            if freed + frees > 1 {
+                continue;
+            }
+            if b.mesh.remove_triangle(t) {
+                freed += frees;
+                removed = true;
+                progress = true;
+                touched.extend_from_slice(&tri);
+            }
         }
     }
     if !removed {

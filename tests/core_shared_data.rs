@@ -151,15 +151,16 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // points; 2589, 3384 and 15 components before the tiles' patches of fewer than k points
     // were left to the seam growth, which took the outdoor scan's boundary edges down by 15%
     // and fixed the plate of `regress_parallel_sheets_stitched`; 2593 and 3430 before the
-    // quadrilateral holes let their diagonals reach past the fillers' bound).
-    assert!(report.boundary_loops <= 2591, "{report:?}");
+    // quadrilateral holes let their diagonals reach past the fillers' bound; 2591, 3433 and 14
+    // components before the repairs removed all the triangles they meant to).
+    assert!(report.boundary_loops <= 2368, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 3433,
+        mesh.summary.unused_points <= 3431,
         "{} points unused",
         mesh.summary.unused_points
     );
     assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
-    assert!(report.components <= 14, "{report:?}");
+    assert!(report.components <= 12, "{report:?}");
 }
 
 #[test]

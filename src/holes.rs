@@ -606,7 +606,7 @@ fn triangulate_loop_with(
         };
         let edge_ok = |i: usize, j: usize| {
             p[i].distance(p[j]) <= max_edge
-                && b.within_reach_by(lp[i], lp[j], reach)
+                && (reach.is_infinite() || b.within_reach_by(lp[i], lp[j], reach))
                 && !b.mesh.edge_exists(lp[i], lp[j])
         };
         let Some(fill) = best_triangulation_with(&p, &bounds, edge_ok, scratch) else {

@@ -743,6 +743,31 @@ impl<'a> Builder<'a> {
         d <= self.reach2[a as usize] || d <= self.reach2[c as usize]
     }
 
+    /// Whether the edge u→v is one step along a row of points about as far apart: u has a
+    /// neighbour as near as v straight behind it, or v one straight ahead. So are the edges
+    /// along the rows of an anisotropic sampling, whose next row lies many steps away: a
+    /// stretched move (see `Rules::stretch_from`) is allowed only from such an edge. A short
+    /// edge in an isotropic sampling is an accident of two points close together, whose other
+    /// neighbours lie a spacing away in every direction; a stretched move from it is a sliver,
+    /// and changes the growth around it (over four pairs of random sheets closer than their
+    /// spacing, 51 triangles bridged them with such moves, 37 without; with this condition 39).
+    fn edge_on_a_row(&self, u: u32, v: u32) -> bool {
+        // Within 1.5 steps, and within ~25° of the edge's line.
+        const STEP_RATIO: f32 = 1.5;
+        const COS_ALONG: f32 = 0.9;
+        let (pu, pv) = (self.pos[u as usize], self.pos[v as usize]);
+        let e = pv - pu;
+        let len = e.length();
+        let continues = |at: Vec3, from: u32, dir: Vec3| {
+            self.nbrs.of(from).iter().any(|&w| {
+                let d = self.pos[w as usize] - at;
+                let dl = d.length();
+                w != u && w != v && dl <= STEP_RATIO * len && d.dot(dir) >= COS_ALONG * dl * len
+            })
+        };
+        continues(pu, u, -e) || continues(pv, v, e)
+    }
+
     /// Whether every edge of the patch the mesh does not have yet is within `factor` × reach.
     fn edges_within_reach(&self, patch: &[[u32; 3]], factor: f32) -> bool {
         patch.iter().all(|t| {
@@ -784,6 +809,7 @@ impl<'a> Builder<'a> {
             if let Some(s) = self.rules.evaluate(pu, pv, pc, n_old)
                 && self.within_reach(u, c)
                 && self.within_reach(v, c)
+                && (!s.stretched || self.edge_on_a_row(u, v))
             {
                 cands.push((s.score, c));
             }

@@ -208,25 +208,28 @@ fn run_stages(
         b.grow_all_passes(&mut rep, alive_count)?;
         b.follow_the_front(false);
     }
-    for (visited, p1) in workers
-        .run(|| seed::seed_order(&pos))
-        .into_iter()
-        .enumerate()
-    {
-        if visited % 1024 == 0 {
-            rep.tick(
-                Stage::Growth,
-                (b.mesh.tris.len() / 2) as f32 / alive_count as f32,
-            )?;
-        }
-        if !alive[p1 as usize] || b.mesh.in_mesh(p1) {
-            continue;
-        }
-        if seed::try_seed(&mut b, p1) {
-            seeds += 1;
-            b.grow_all_passes(&mut rep, alive_count)?;
-            if !params.reseed {
-                break;
+    // Seeds in the paper's distance band first, over the whole cloud; then, where no front
+    // reached, the stretched seeds of a sampling too anisotropic for the band (see
+    // `seed::try_stretched_seed`).
+    let order = workers.run(|| seed::seed_order(&pos));
+    let seeders: [fn(&mut Builder, u32) -> bool; 2] = [seed::try_seed, seed::try_stretched_seed];
+    'sweeps: for seeder in seeders {
+        for (visited, &p1) in order.iter().enumerate() {
+            if visited % 1024 == 0 {
+                rep.tick(
+                    Stage::Growth,
+                    (b.mesh.tris.len() / 2) as f32 / alive_count as f32,
+                )?;
+            }
+            if !alive[p1 as usize] || b.mesh.in_mesh(p1) {
+                continue;
+            }
+            if seeder(&mut b, p1) {
+                seeds += 1;
+                b.grow_all_passes(&mut rep, alive_count)?;
+                if !params.reseed {
+                    break 'sweeps;
+                }
             }
         }
     }

@@ -46,6 +46,10 @@ pub(crate) struct Rules {
     /// How far beyond the edge's ends the candidate may project, in units of the edge length
     /// (rule 3; the paper allows none, beyond rounding).
     pub overhang: f32,
+    /// Height (in edge lengths) beyond which a candidate is a stretched move, which may fold by
+    /// no more than `cos_stretched_fold` (infinite: no stretched moves).
+    pub stretch_from: f32,
+    pub cos_stretched_fold: f32,
 }
 
 /// Largest fold of the crease pass (degrees): a 90° CAD edge meshed with one triangle on each
@@ -58,10 +62,21 @@ pub(crate) const CREASE_FOLD_DEG: f32 = 135.0;
 /// Smallest angle of a triangle accepted across a crease (degrees).
 pub(crate) const CREASE_MIN_ANGLE_DEG: f32 = 25.0;
 
+/// Largest fold (degrees) of a stretched move: a candidate of the relaxed pass farther from the
+/// edge than twice the paper's k2 edge lengths. Such a move stands on an edge far shorter than
+/// the spacing around it, as between the rows of an anisotropic sampling, which lie flat on
+/// the surface (the rings on a scan's ground fold by a fraction of a degree); across a thin
+/// plate two spacings thick a short edge on one face reaches the other face's points at folds
+/// of 45° and more (over nine such plates, stretched moves without this bound or the row
+/// condition of `Builder::edge_on_a_row` bridged them with 191 triangles, 165 without any).
+const STRETCHED_FOLD_DEG: f32 = 20.0;
+
 /// A candidate that passed the geometric rules.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Scored {
     pub score: f32,
+    /// Whether the candidate stands farther from the edge than `Rules::stretch_from`.
+    pub stretched: bool,
 }
 
 impl Rules {
@@ -72,6 +87,8 @@ impl Rules {
             max_height: p.max_edge_distance_ratio,
             min_angle: 0.0,
             overhang: RIGHT_ANGLE_SLACK,
+            stretch_from: f32::INFINITY,
+            cos_stretched_fold: -1.0,
         }
     }
 
@@ -93,11 +110,18 @@ impl Rules {
     /// where the fan around the pole has height/edge ratios of 0.3 and 3.2) and projections
     /// allowed `RELAXED_OVERHANG` beyond the edge; folds still refused. The builder also keeps
     /// every new edge between k-nearest neighbours, which stops the wider band from reaching
-    /// across an opening.
+    /// across an opening. Beyond 2·k2 a candidate is a *stretched* move: no farther than the
+    /// k-nearest radius (that bound again), folding by at most `STRETCHED_FOLD_DEG`, and taken
+    /// by the builder only from an edge along a row of points (`Builder::edge_on_a_row`): the
+    /// rows of a terrestrial scan's far ground lie ten times farther apart than their points
+    /// and more, and every triangle between two of them stands on a short edge with its apex
+    /// a row away.
     pub(crate) fn relaxed(self) -> Rules {
         Rules {
             min_height: self.min_height * 0.25,
-            max_height: self.max_height * 2.0,
+            max_height: f32::INFINITY,
+            stretch_from: self.max_height * 2.0,
+            cos_stretched_fold: STRETCHED_FOLD_DEG.to_radians().cos(),
             overhang: RELAXED_OVERHANG,
             ..self
         }
@@ -130,12 +154,17 @@ impl Rules {
         if normal == Vec3::ZERO || cos < self.cos_max_normal {
             return None;
         }
+        let stretched = h2 > self.stretch_from * self.stretch_from * len2;
+        if stretched && cos < self.cos_stretched_fold {
+            return None;
+        }
         if self.min_angle > 0.0 && crate::geometry::min_max_angle(u, v, c).0 < self.min_angle {
             return None;
         }
         let fold = crate::geometry::acos_approx(cos);
         Some(Scored {
             score: angle_at(c, u, v) - FOLD_WEIGHT * fold,
+            stretched,
         })
     }
 }

@@ -33,6 +33,27 @@ pub(crate) fn seed_order(pos: &[Vec3]) -> Vec<u32> {
 
 /// Tries to start a front at `p1`; adds the seed triangle and returns true on success.
 pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
+    let band = b.rules.max_height;
+    seed_within(b, p1, band)
+}
+
+/// Tries to start a front at `p1` where no neighbour is meshed yet, with P3 at any height
+/// within the k-nearest radius (the seed's new edges stay between neighbours, see
+/// `PatchLimits::edge_reach`). A sampling whose rows lie more than three times farther apart
+/// than their points (the far ground of a terrestrial scan, where the rings of the scanner's
+/// elevation steps spread with the square of the range) has no seed in the paper's band and
+/// would stay bare; the pipeline tries these seeds once every seed in the band is taken, so
+/// they start only where no front could reach. Beside the mesh such a seed would be a sliver
+/// island in a hole the fronts left: refused.
+pub(crate) fn try_stretched_seed(b: &mut Builder, p1: u32) -> bool {
+    if b.nbrs.of(p1).iter().any(|&w| b.mesh.in_mesh(w)) {
+        return false;
+    }
+    seed_within(b, p1, f32::INFINITY)
+}
+
+/// A seed at `p1` whose P3 lies within `max_height` × |P1P2| of the edge P1P2.
+fn seed_within(b: &mut Builder, p1: u32, max_height: f32) -> bool {
     let free = |b: &Builder, i: u32| b.alive[i as usize] && !b.mesh.in_mesh(i);
     if !free(b, p1) || covered(b, p1) {
         return false;
@@ -48,8 +69,6 @@ pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
         edge_reach: 1.0,
         corners_in_sectors: true,
     };
-    let pos = b.pos;
-    let a = pos[p1 as usize];
     let p2s: Vec<u32> = b
         .nbrs
         .of(p1)
@@ -57,39 +76,48 @@ pub(crate) fn try_seed(b: &mut Builder, p1: u32) -> bool {
         .copied()
         .filter(|&j| free(b, j))
         .collect();
-    // The paper moves on to the next P2 when no P3 fits; three tries are plenty where a seed is
-    // possible at all, and keep the cost bounded on clouds with many unusable points.
     for &p2 in p2s.iter().take(MAX_P2_TRIES) {
-        let bpos = pos[p2 as usize];
-        let e = bpos - a;
-        let len2 = e.length_squared();
-        if len2 <= 0.0 {
+        if try_seed_on(b, p1, p2, max_height, limits) {
+            return true;
+        }
+    }
+    false
+}
+
+/// Tries the seeds on edge P1P2 whose P3 lies within `max_height` × |P1P2| of it.
+fn try_seed_on(b: &mut Builder, p1: u32, p2: u32, max_height: f32, limits: PatchLimits) -> bool {
+    let free = |b: &Builder, i: u32| b.alive[i as usize] && !b.mesh.in_mesh(i);
+    let pos = b.pos;
+    let a = pos[p1 as usize];
+    let bpos = pos[p2 as usize];
+    let e = bpos - a;
+    let len2 = e.length_squared();
+    if len2 <= 0.0 {
+        return false;
+    }
+    let mut third: Vec<(f32, u32)> = Vec::new();
+    for &c in b.nbrs.of(p1).iter().chain(b.nbrs.of(p2).iter()) {
+        if c == p1 || c == p2 || !free(b, c) || third.iter().any(|t| t.1 == c) {
             continue;
         }
-        let mut third: Vec<(f32, u32)> = Vec::new();
-        for &c in b.nbrs.of(p1).iter().chain(b.nbrs.of(p2).iter()) {
-            if c == p1 || c == p2 || !free(b, c) || third.iter().any(|t| t.1 == c) {
-                continue;
-            }
-            let pc = pos[c as usize];
-            let t = (pc - a).dot(e) / len2;
-            if !(-1e-5..=1.0 + 1e-5).contains(&t) {
-                continue;
-            }
-            let h2 = ((pc - a) - e * t).length_squared();
-            let (lo, hi) = (b.rules.min_height, b.rules.max_height);
-            if h2 < lo * lo * len2 || h2 > hi * hi * len2 {
-                continue;
-            }
-            third.push((pc.distance(a) + pc.distance(bpos), c));
+        let pc = pos[c as usize];
+        let t = (pc - a).dot(e) / len2;
+        if !(-1e-5..=1.0 + 1e-5).contains(&t) {
+            continue;
         }
-        third.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-        for &(_, p3) in third.iter().take(4) {
-            let tri = orient(b, [p1, p2, p3]);
-            if b.patch_is_valid(&[tri], limits) {
-                b.add_patch(&[tri]);
-                return true;
-            }
+        let h2 = ((pc - a) - e * t).length_squared();
+        let (lo, hi) = (b.rules.min_height, max_height);
+        if h2 < lo * lo * len2 || h2 > hi * hi * len2 {
+            continue;
+        }
+        third.push((pc.distance(a) + pc.distance(bpos), c));
+    }
+    third.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    for &(_, p3) in third.iter().take(4) {
+        let tri = orient(b, [p1, p2, p3]);
+        if b.patch_is_valid(&[tri], limits) {
+            b.add_patch(&[tri]);
+            return true;
         }
     }
     false

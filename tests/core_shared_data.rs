@@ -101,14 +101,14 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// unused to 6 and 16; the covered points' fans folding as far as the crease pass unless they
 /// hold a sliver, the horse to 8 unused, igea 1M to 14, the bunny to 0; the last hole sweeps
 /// judging fills by the stacking guard rather than the free sectors igea 1M to 5 loops; the
-/// quadrilateral holes let their diagonals reach past the fillers' bound, igea 1M to 1): more
-/// is a regression.
+/// quadrilateral holes let their diagonals reach past the fillers' bound, igea 1M to 1; the
+/// relaxed pass's stretched moves along rows, igea 1M to 0 loops): more is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
         ("horse_48485", 8, 8),
         ("igea_134345", 1, 0),
-        ("igea_1M_sampled", 1, 14),
+        ("igea_1M_sampled", 0, 14),
         // The truth's own five, the holes in its base (one point more unused since the growth
         // keeps the layer split's pairs apart: its base folds back there).
         ("stanford_bunny_35947", 5, 1),
@@ -152,15 +152,17 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // were left to the seam growth, which took the outdoor scan's boundary edges down by 15%
     // and fixed the plate of `regress_parallel_sheets_stitched`; 2593 and 3430 before the
     // quadrilateral holes let their diagonals reach past the fillers' bound; 2591, 3433 and 14
-    // components before the repairs removed all the triangles they meant to).
-    assert!(report.boundary_loops <= 2368, "{report:?}");
+    // components before the repairs removed all the triangles they meant to; 2368, 3431 and 12
+    // components before the relaxed pass's stretched moves along rows, which change the order
+    // of the moves and so these counts a little either way: igea 1M lost its last loop).
+    assert!(report.boundary_loops <= 2372, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 3431,
+        mesh.summary.unused_points <= 3428,
         "{} points unused",
         mesh.summary.unused_points
     );
     assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
-    assert!(report.components <= 12, "{report:?}");
+    assert!(report.components <= 13, "{report:?}");
 }
 
 #[test]

@@ -1,5 +1,6 @@
 //! Shapes that stop the paper's rules (issue 7 items 2 and 3): sharp 90° creases and corners,
-//! and a density that varies 1:100 across one surface.
+//! a density that varies 1:100 across one surface, and scan rows far apart (an anisotropic
+//! sampling).
 
 mod common;
 
@@ -170,6 +171,47 @@ fn a_density_gradient_of_one_to_a_hundred_meshes_without_holes() {
         "slivers: {:.2}%",
         100.0 * a.share_below(0)
     );
+}
+
+/// A flat strip sampled in scan rows: `rows` rows `gap` apart of 300 points 0.1 apart (every
+/// other row shifted by half a step), jittered. The far ground of a terrestrial scan looks so:
+/// its rings lie farther apart than their points by a factor that grows with the range.
+fn scan_rows(rows: usize, gap: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let mut out = Vec::new();
+    for j in 0..rows {
+        let shift = if j % 2 == 1 { 0.05 } else { 0.0 };
+        for i in 0..300 {
+            out.push([
+                i as f32 * 0.1 + shift + 0.02 * (rng.next_f32() - 0.5),
+                j as f32 * gap + 0.04 * (rng.next_f32() - 0.5),
+                0.002 * (rng.next_f32() - 0.5),
+            ]);
+        }
+    }
+    out
+}
+
+#[test]
+fn scan_rows_eight_times_farther_apart_than_their_points_mesh_as_one_sheet() {
+    // Each triangle between two rows stands on a 0.1 edge with its apex 0.8 away: beyond the
+    // relaxed pass's former six edge lengths, which left 9 islands and 4% of the points.
+    let points = scan_rows(40, 0.8, &mut Rng(3));
+    let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+    assert_clean(&points, &mesh);
+    assert_eq!(mesh.summary.components, 1, "{:?}", mesh.summary);
+    assert_eq!(mesh.summary.boundary_loops, 1, "{:?}", mesh.summary);
+    assert!(used_share(&mesh) >= 0.99, "used {}", used_share(&mesh));
+}
+
+#[test]
+fn scan_rows_ten_times_farther_apart_than_their_points_are_seeded_and_meshed() {
+    // No seed exists in the paper's band (its third point within three lengths of the first
+    // edge): without the stretched seeds not one triangle was made.
+    let points = scan_rows(40, 1.0, &mut Rng(3));
+    let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+    assert_clean(&points, &mesh);
+    assert_eq!(mesh.summary.components, 1, "{:?}", mesh.summary);
+    assert!(used_share(&mesh) >= 0.98, "used {}", used_share(&mesh));
 }
 
 /// The lattice points (spacing `h`) on the surface of a union of boxes: in one of them, and

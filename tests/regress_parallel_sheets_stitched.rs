@@ -51,31 +51,38 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
     // of the points kept the other side's neighbours, and 14% of the triangles joined the sides
     // (9888); split, each point kept about half its row, and the sheets grown from half-rows
     // kept 271 loops, until the rows were refilled from their own sheet.
-    let mut rng = Rng(11);
     let gap = 0.004;
     let side = 20_000;
-    let pts: Vec<[f32; 3]> = (0..2 * side)
-        .map(|i| {
-            let z = if i < side { 0.0 } else { gap };
-            [rng.next_f32(), rng.next_f32(), z]
-        })
-        .collect();
-    let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
-    let report = lot::topology::analyze(pts.len(), &mesh.triangles);
-    assert!(report.is_clean(), "{report:?}");
+    // Counted over four pairs of sheets, as one pair's counts move with any change to the
+    // order of the growth's moves.
+    let (mut bridging_all, mut loops_all) = (0, 0);
+    for seed in [11, 1, 2, 3] {
+        let mut rng = Rng(seed);
+        let pts: Vec<[f32; 3]> = (0..2 * side)
+            .map(|i| {
+                let z = if i < side { 0.0 } else { gap };
+                [rng.next_f32(), rng.next_f32(), z]
+            })
+            .collect();
+        let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
+        let report = lot::topology::analyze(pts.len(), &mesh.triangles);
+        assert!(report.is_clean(), "seed {seed}: {report:?}");
+        bridging_all += joining(&mesh, side).len();
+        loops_all += report.boundary_loops;
+    }
     // A point whose row held only one to three points of the other sheet (too few to count as
-    // a layer) kept them, k-NN rows not being symmetric: 137 triangles joined the sheets, all
-    // more than 7 spacings in from the rims; the split neighbours' cuts dropped those pairs
-    // too (104 left), and keeping the growth from joining any split pair, whose ears and
-    // second edges join front vertices through no row, left 6.
-    let bridging = joining(&mesh, side).len();
+    // a layer) kept them, k-NN rows not being symmetric: 137 triangles joined the sheets of
+    // seed 11, all more than 7 spacings in from the rims; the split neighbours' cuts dropped
+    // those pairs too (104 left), and keeping the growth from joining any split pair, whose
+    // ears and second edges join front vertices through no row, left 6 (then 3; over the four
+    // pairs 37, and 39 with the stretched moves from rows).
     assert!(
-        bridging <= 6,
-        "{bridging} of {} triangles join the sheets",
-        mesh.triangles.len()
+        bridging_all <= 40,
+        "{bridging_all} triangles join the four pairs of sheets"
     );
-    // The two rims and a few holes (21 before the growth kept split pairs apart, 4 after).
-    assert!(report.boundary_loops <= 6, "{report:?}");
+    // The two rims and a few holes per pair (seed 11: 21 loops before the growth kept split
+    // pairs apart, 4 after; over the four pairs 26, and 28 with the stretched moves).
+    assert!(loops_all <= 28, "{loops_all} loops over the four pairs");
 }
 
 /// A 60 × 40 plate `thick` thick, its faces and rim sampled at random at one density (spacing
@@ -137,31 +144,49 @@ fn a_plate_two_spacings_thick_is_not_bridged_through() {
     // plane the faces' heights showed no gap: most rows kept the other face's points.
     let thick = 0.6f32;
     let (long, wide) = PLATE;
+    // Triangles joining the faces more than two spacings in from the rim.
+    let spacing = (long * wide / PLATE_POINTS_PER_FACE as f32).sqrt();
+    let through = |pts: &[[f32; 3]], mesh: &lot::Triangulation| {
+        mesh.triangles
+            .iter()
+            .filter(|t| {
+                let p = t.map(|i| pts[i as usize]);
+                let on_top = p.iter().filter(|q| q[2] > 0.5 * thick).count();
+                let (x, y) = (
+                    (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+                    (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+                );
+                let wall = x.min(y).min(long - x).min(wide - y);
+                on_top != 0 && on_top != 3 && wall > 2.0 * spacing
+            })
+            .count()
+    };
+    // Counted over nine plates: one plate's count moves by a third with any change to the
+    // growth that alters its order of moves (seed 17 alone: 413 through and 116 loops before
+    // the split tried the plane of each point's nearest neighbours, which lie on its own face;
+    // 33 loops before the tiles' small patches were taken out, below; then 20 and 12, and 28
+    // and 13 after the stretched moves from rows, with 163 and 89 over the nine against 165
+    // and 92 before).
+    let (mut through_all, mut loops_all) = (0, 0);
+    for seed in [1, 2, 3, 4, 5, 6, 7, 8] {
+        let pts = plate(thick, &mut Rng(seed));
+        let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
+        let report = lot::topology::analyze(pts.len(), &mesh.triangles);
+        assert!(report.is_clean(), "seed {seed}: {report:?}");
+        through_all += through(&pts, &mesh);
+        loops_all += report.boundary_loops;
+    }
     let pts = plate(thick, &mut Rng(17));
     let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
     let report = lot::topology::analyze(pts.len(), &mesh.triangles);
     assert!(report.is_clean(), "{report:?}");
-    // Triangles joining the faces more than two spacings in from the rim.
-    let spacing = (long * wide / PLATE_POINTS_PER_FACE as f32).sqrt();
-    let through = mesh
-        .triangles
-        .iter()
-        .filter(|t| {
-            let p = t.map(|i| pts[i as usize]);
-            let on_top = p.iter().filter(|q| q[2] > 0.5 * thick).count();
-            let (x, y) = (
-                (p[0][0] + p[1][0] + p[2][0]) / 3.0,
-                (p[0][1] + p[1][1] + p[2][1]) / 3.0,
-            );
-            let wall = x.min(y).min(long - x).min(wide - y);
-            on_top != 0 && on_top != 3 && wall > 2.0 * spacing
-        })
-        .count();
-    // 413 through and 116 loops before the split tried the plane of each point's nearest
-    // neighbours, which lie on its own face; 33 loops before the tiles' small patches were
-    // taken out (below).
-    assert!(through <= 26, "{through} triangles bridge the plate");
-    assert!(report.boundary_loops <= 14, "{report:?}");
+    through_all += through(&pts, &mesh);
+    loops_all += report.boundary_loops;
+    assert!(
+        through_all <= 170,
+        "{through_all} triangles bridge the nine plates"
+    );
+    assert!(loops_all <= 95, "{loops_all} loops over the nine plates");
     // Each face turned mostly one way, the two faces opposite ways. The tiles' seeds (the
     // octree's middle plane runs between the faces, so their cores held ~50 points) turned
     // patches inward, and the front spread that over 41% of the faces' triangles, with cracks

@@ -27,7 +27,8 @@ pub struct lot_params {
     /// Lower bound of a candidate's distance to the edge, as a multiple of the edge length.
     /// Default 1/3.
     pub min_edge_distance_ratio: f32,
-    /// Upper bound of a candidate's distance to the edge, as a multiple of the edge length.
+    /// Upper bound of a candidate's distance to the edge, as a multiple of the edge length, in
+    /// the first pass and for seeds (the relaxed pass is bounded by the k-nearest radius).
     /// Default 3.
     pub max_edge_distance_ratio: f32,
     /// Points closer than this fraction of their local spacing are merged as duplicates.

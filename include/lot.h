@@ -174,8 +174,8 @@ typedef struct lot_params {
     float min_edge_distance_ratio;
     /**
      * Upper bound of a candidate's distance to the edge, as a multiple of the edge length, in
-     * the first pass and for seeds (the relaxed pass is bounded by the k-nearest radius).
-     * Default 3.
+     * the first pass and for seeds (the relaxed pass doubles it, and beyond that takes only
+     * moves along rows of points, within the k-nearest radius). Default 3.
      */
     float max_edge_distance_ratio;
     /**

@@ -20,9 +20,9 @@ pub struct Params {
     /// (the paper's k1 = 1/3). Range (0, max_edge_distance_ratio).
     pub min_edge_distance_ratio: f32,
     /// Upper bound of the candidate's distance to the edge, as a multiple of the edge length
-    /// (the paper's k2 = 3), in the first pass and for seeds; the relaxed pass bounds the reach
-    /// by the k-nearest radius instead (see `Rules::relaxed`). Range
-    /// (min_edge_distance_ratio, 100].
+    /// (the paper's k2 = 3), in the first pass and for seeds; the relaxed pass doubles it, and
+    /// beyond that takes only stretched moves along rows of points, within the k-nearest radius
+    /// (see `Rules::relaxed`). Range (min_edge_distance_ratio, 100].
     pub max_edge_distance_ratio: f32,
     /// Points closer than this fraction of their local spacing (estimated from the k-NN
     /// radius) are merged as duplicates before meshing. Exact duplicates are always

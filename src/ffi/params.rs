@@ -28,8 +28,8 @@ pub struct lot_params {
     /// Default 1/3.
     pub min_edge_distance_ratio: f32,
     /// Upper bound of a candidate's distance to the edge, as a multiple of the edge length, in
-    /// the first pass and for seeds (the relaxed pass is bounded by the k-nearest radius).
-    /// Default 3.
+    /// the first pass and for seeds (the relaxed pass doubles it, and beyond that takes only
+    /// moves along rows of points, within the k-nearest radius). Default 3.
     pub max_edge_distance_ratio: f32,
     /// Points closer than this fraction of their local spacing are merged as duplicates.
     /// Range [0, 0.1]; default 1e-4.

@@ -3,7 +3,9 @@
 //! Candidates for P1 are visited in the paper's order — largest x, ties by largest y, then z —
 //! skipping points already meshed or merged. P2 is the nearest free neighbour of P1 (the next
 //! nearest when no P3 fits), P3 the free point of both neighbourhoods minimising |P1P3| + |P2P3|
-//! that passes rules 2 and 3 against the edge P1P2 and the intersection guard.
+//! that passes rules 2 and 3 against the edge P1P2 and the intersection guard. Once no seed
+//! passes rule 2's band anywhere, a last sweep lifts its ceiling for points no front reached
+//! (`try_stretched_seed`: rows of points farther apart than three steps have no seed in it).
 //!
 //! Orientation. The first seed sits on the convex hull, so "outward" is away from its
 //! neighbours' centroid. A later seed takes the orientation of the nearest meshed neighbour's
@@ -76,6 +78,8 @@ fn seed_within(b: &mut Builder, p1: u32, max_height: f32) -> bool {
         .copied()
         .filter(|&j| free(b, j))
         .collect();
+    // The paper moves on to the next P2 when no P3 fits; three tries are plenty where a seed is
+    // possible at all, and keep the cost bounded on clouds with many unusable points.
     for &p2 in p2s.iter().take(MAX_P2_TRIES) {
         if try_seed_on(b, p1, p2, max_height, limits) {
             return true;

@@ -793,6 +793,9 @@ impl<'a> Builder<'a> {
         let mut cands = std::mem::take(&mut self.scratch);
         cands.clear();
         self.around.clear();
+        // Whether u→v lies along a row (see `edge_on_a_row`): asked once the first stretched
+        // candidate comes, which between an anisotropic sampling's rows is most of them.
+        let mut on_a_row: Option<bool> = None;
         for &c in self.nbrs.of(u).iter().chain(self.nbrs.of(v).iter()) {
             if c == u || c == v || self.vstamp[c as usize] == stamp {
                 continue;
@@ -809,7 +812,7 @@ impl<'a> Builder<'a> {
             if let Some(s) = self.rules.evaluate(pu, pv, pc, n_old)
                 && self.within_reach(u, c)
                 && self.within_reach(v, c)
-                && (!s.stretched || self.edge_on_a_row(u, v))
+                && (!s.stretched || *on_a_row.get_or_insert_with(|| self.edge_on_a_row(u, v)))
             {
                 cands.push((s.score, c));
             }

@@ -56,7 +56,6 @@ pub(crate) fn try_stretched_seed(b: &mut Builder, p1: u32) -> bool {
 
 /// A seed at `p1` whose P3 lies within `max_height` × |P1P2| of the edge P1P2.
 fn seed_within(b: &mut Builder, p1: u32, max_height: f32) -> bool {
-    let free = |b: &Builder, i: u32| b.alive[i as usize] && !b.mesh.in_mesh(i);
     if !free(b, p1) || covered(b, p1) {
         return false;
     }
@@ -90,7 +89,6 @@ fn seed_within(b: &mut Builder, p1: u32, max_height: f32) -> bool {
 
 /// Tries the seeds on edge P1P2 whose P3 lies within `max_height` × |P1P2| of it.
 fn try_seed_on(b: &mut Builder, p1: u32, p2: u32, max_height: f32, limits: PatchLimits) -> bool {
-    let free = |b: &Builder, i: u32| b.alive[i as usize] && !b.mesh.in_mesh(i);
     let pos = b.pos;
     let a = pos[p1 as usize];
     let bpos = pos[p2 as usize];
@@ -125,6 +123,11 @@ fn try_seed_on(b: &mut Builder, p1: u32, p2: u32, max_height: f32, limits: Patch
         }
     }
     false
+}
+
+/// A point that may be a seed's corner: alive and not in the mesh.
+fn free(b: &Builder, i: u32) -> bool {
+    b.alive[i as usize] && !b.mesh.in_mesh(i)
 }
 
 /// A point whose nearest neighbours include a closed-fan (interior) vertex lies on a surface

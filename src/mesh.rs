@@ -62,11 +62,16 @@ pub(crate) struct PatchEffect {
 
 impl Mesh {
     pub(crate) fn new(n: usize) -> Mesh {
+        // A surface of n points has about 2n triangles, and the hole stage's flips add a few
+        // percent of slots more. Reserved once, the per-triangle arrays never double: a doubling
+        // near the end copied arrays of ~100 bytes per point into new ones twice their size
+        // (pages never touched cost no memory, so the headroom is free).
+        let expected = n * 2 + n / 4;
         Mesh {
-            tris: Vec::new(),
-            normals: Vec::new(),
-            balls: Vec::new(),
-            corner_next: Vec::new(),
+            tris: Vec::with_capacity(expected),
+            normals: Vec::with_capacity(expected),
+            balls: Vec::with_capacity(expected),
+            corner_next: Vec::with_capacity(3 * expected),
             first_corner: vec![NONE; n],
             next: vec![NONE; n],
             prev: vec![NONE; n],

@@ -245,6 +245,13 @@ fn run_stages(
     let loops = holes::front_loops(&b);
     let boundary_loops = loops.len();
     let mut tris = b.mesh.live_triangles();
+    // The mesh, the neighbour rows and the exact coordinates are done with: over half of the
+    // run's memory, freed before the output is built beside what is left (the run's peak was
+    // here, 1M points: ~450 bytes per point).
+    drop(b);
+    drop(nbrs);
+    drop(exact);
+    drop(separated);
     rep.tick(Stage::Finish, 0.2)?;
     let components = orient_components_outward(&pos, &mut tris, &loops);
     rep.tick(Stage::Finish, 0.5)?;

@@ -340,3 +340,62 @@ fn a_prism_with_sixty_degree_edges_comes_out_closed() {
     assert!(loops <= 1, "{loops} boundary loops over the prisms");
     assert!(unused <= 10, "{unused} points unused over the prisms");
 }
+
+/// Two unit squares sharing the edge x = 0 at `dihedral_deg` to each other, `n / 2` uniform
+/// random points on each: no point lies on the edge, which falls between the samples as a
+/// scanned part's crease does (the jittered parts above sample their edges).
+fn random_wedge(dihedral_deg: f32, n: usize, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let (sin, cos) = dihedral_deg.to_radians().sin_cos();
+    (0..n)
+        .map(|i| {
+            let (t, y) = (rng.next_f32(), rng.next_f32());
+            if i % 2 == 0 {
+                [t, y, 0.0]
+            } else {
+                [t * cos, y, t * sin]
+            }
+        })
+        .collect()
+}
+
+/// Randomly sampled creases of 120° and blunter mesh as one sheet with one boundary (its rim)
+/// and no handle; at 90° the sheet keeps its one piece and no handle, with a small hole along
+/// the crease on some samplings (the crossing band, one to three spacings wide where a face's
+/// last points stop short of the edge, closes with a pleat). Sharper creases do worse (README,
+/// "Knife edges": at 60° one to three loops over ten seeds, at 45° handles).
+#[test]
+fn randomly_sampled_blunt_and_right_angle_creases_mesh_as_one_sheet() {
+    let mut extra_loops_at_right_angles = 0;
+    for (dihedral, seeds) in [(150.0, 1..=5), (120.0, 1..=5), (90.0, 1..=10)] {
+        for seed in seeds {
+            let points = random_wedge(dihedral, 4000, &mut Rng(seed));
+            let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+            let report = assert_clean(&points, &mesh);
+            let s = &mesh.summary;
+            let genus = (2 * report.components as i64
+                - report.euler_characteristic
+                - report.boundary_loops as i64)
+                / 2;
+            assert_eq!(
+                (report.components, genus),
+                (1, 0),
+                "{dihedral}° wedge, seed {seed}: {s:?}"
+            );
+            if dihedral > 90.0 {
+                assert_eq!(report.boundary_loops, 1, "{dihedral}° wedge, seed {seed}");
+            } else {
+                extra_loops_at_right_angles += report.boundary_loops - 1;
+            }
+            let used = used_share(&mesh);
+            assert!(
+                used >= 0.995,
+                "{dihedral}° wedge, seed {seed}: {used:.4} used"
+            );
+        }
+    }
+    // Measured: 3 (seeds 2, 5 and 6 keep one hole each along the crease).
+    assert!(
+        extra_loops_at_right_angles <= 4,
+        "{extra_loops_at_right_angles} holes along ten 90° creases"
+    );
+}

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Rng, assert_clean, used_share};
+use common::{Rng, assert_clean, genus, used_share};
 use glam::Vec3;
 use lot::Params;
 
@@ -372,12 +372,8 @@ fn randomly_sampled_blunt_and_right_angle_creases_mesh_as_one_sheet() {
             let mesh = lot::triangulate(&points, &Params::default()).unwrap();
             let report = assert_clean(&points, &mesh);
             let s = &mesh.summary;
-            let genus = (2 * report.components as i64
-                - report.euler_characteristic
-                - report.boundary_loops as i64)
-                / 2;
             assert_eq!(
-                (report.components, genus),
+                (report.components, genus(&report)),
                 (1, 0),
                 "{dihedral}° wedge, seed {seed}: {s:?}"
             );

@@ -112,8 +112,7 @@ fn a_thin_knotted_tube_comes_out_closed() {
         assert_eq!(report.components, 1, "seed {seed}: {report:?}");
         // A closed tube is a torus: genus one, whatever small holes are left in it (two rings
         // around the tube, before, left a cylinder of genus zero).
-        let genus = (2 - report.euler_characteristic - report.boundary_loops as i64) / 2;
-        assert_eq!(genus, 1, "seed {seed}: {report:?}");
+        assert_eq!(genus(&report), 1, "seed {seed}: {report:?}");
         // Few holes: seed 5 left 2 loops until the hole repairs removed every triangle they
         // meant to, and 3 (of at most 5 edges) since; over seeds 1 to 16 that change took the
         // loops from 31 to 25.

@@ -96,6 +96,12 @@ pub fn assert_clean(points: &[[f32; 3]], mesh: &Triangulation) -> topology::Mesh
     report
 }
 
+/// The genus of the mesh the report describes, summed over its components: from
+/// V − E + F = 2·components − 2·genus − boundary loops.
+pub fn genus(report: &topology::MeshReport) -> i64 {
+    (2 * report.components as i64 - report.euler_characteristic - report.boundary_loops as i64) / 2
+}
+
 /// Share of non-duplicate points that are vertices of the mesh.
 pub fn used_share(mesh: &Triangulation) -> f64 {
     let distinct = mesh

@@ -50,6 +50,30 @@ pub(crate) fn local_spacing(positions: &[Vec3], nbrs: &Neighbours, i: u32) -> f3
     rk * (std::f32::consts::PI / row.len() as f32).sqrt()
 }
 
+/// How many times the cloud's typical spacing a point's own estimate may reach (see `near`): a
+/// sampling whose density varies 1:100 keeps its local estimates.
+const TYPICAL_SPACING_CAP: f32 = 100.0;
+
+/// The median over the points of the spacing their median neighbour gives (h ≈ r·√(π/m) for
+/// the m-th neighbour, as in `local_spacing`); 0 when no row holds a neighbour.
+fn typical_spacing(positions: &[Vec3], nbrs: &Neighbours) -> f32 {
+    let mut mid: Vec<f32> = (0..positions.len() as u32)
+        .into_par_iter()
+        .filter_map(|i| {
+            let row = nbrs.of(i);
+            let m = row.len().div_ceil(2);
+            let &j = row.get(m.checked_sub(1)?)?;
+            let r = positions[j as usize].distance(positions[i as usize]);
+            Some(r * (std::f32::consts::PI / m as f32).sqrt())
+        })
+        .collect();
+    if mid.is_empty() {
+        return 0.0;
+    }
+    let at = mid.len() / 2;
+    *mid.select_nth_unstable_by(at, f32::total_cmp).1
+}
+
 /// Near duplicates among distinct points (internal indices): returns for each point the internal
 /// index of the point it merges into, or `NONE`. Groups are joined transitively; the member with
 /// the smallest caller index (`caller[i]`) represents the group.
@@ -64,10 +88,21 @@ pub(crate) fn near(
     if tolerance <= 0.0 {
         return merged;
     }
-    let spacing: Vec<f32> = (0..n as u32)
+    let mut spacing: Vec<f32> = (0..n as u32)
         .into_par_iter()
         .map(|i| local_spacing(positions, nbrs, i))
         .collect();
+    // A group of fewer than k points far from the rest (a tiny cloud with one stray reading, a
+    // scanner's sentinel value) has that far point in every row, and a spacing estimate from
+    // it: its own points, a spacing apart, would all merge as duplicates of one another. The
+    // estimate is capped by the cloud's typical spacing, taken from the median neighbour of
+    // each row (the copies of a point that sit in its row do not reach the median).
+    let cap = TYPICAL_SPACING_CAP * typical_spacing(positions, nbrs);
+    if cap > 0.0 {
+        for s in &mut spacing {
+            *s = s.min(cap);
+        }
+    }
     let pairs: Vec<(u32, u32)> = (0..n as u32)
         .into_par_iter()
         .flat_map_iter(|i| {

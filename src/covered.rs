@@ -19,6 +19,13 @@
 //! must be a disk that frees no vertex, and only points whose neighbour list holds every
 //! corner of it are taken, so no edge joins two layers the layer split separated.
 //!
+//! A cavity that reaches the mesh's boundary in the middle of a vertex's fan (a point next to
+//! a hole of a raw scan, over a triangle whose corner is on the hole's rim) cannot be taken out
+//! one triangle at a time: the vertex's fan would split in two on the way, which the front
+//! cannot hold, though the point's fan joins it again. Such a cavity is replaced in one step
+//! (`Builder::replace_if_clear`) under the same checks (raw bunny scans: 3428 → 2698 points
+//! left out, 99.05% → 99.26% used).
+//!
 //! Where the fan over that cavity folds more than it may (against the triangles around it or
 //! within itself), the cavity takes in, one at a time, the triangle across its rim that makes
 //! the fan fold least, while that helps: a corner the growth bevelled with a few triangles
@@ -323,7 +330,33 @@ fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
     for &i in taken.iter().rev() {
         b.restore_triangle(old[i]);
     }
-    false
+    // A cavity that reaches the front in the middle of a vertex's fan cannot be taken out one
+    // triangle at a time (the fan would split in two on the way), though the fan from `p` joins
+    // it again: it is replaced in one step, under the same checks. On the raw bunny scans all
+    // 965 cavities taken out in vain touched the front.
+    if taken.len() == cavity.len() {
+        return false;
+    }
+    // The triangles put back have new indices.
+    let Some(cavity) = old
+        .iter()
+        .map(|t| b.mesh.triangle_holding(t[0], t[1]))
+        .collect::<Option<Vec<u32>>>()
+    else {
+        return false;
+    };
+    fan_folds_within(b, p, &cavity, &fan)
+        && b.replace_if_clear(&cavity, &fan, limits.guard_stacking)
+}
+
+/// Whether the fan from `p` over the cavity has no degenerate triangle and folds no more than
+/// its limits let it (`fold_margin`), as the growth's fold checks would judge it.
+fn fan_folds_within(b: &Builder, p: u32, cavity: &[u32], fan: &[[u32; 3]]) -> bool {
+    let degenerate = fan.iter().any(|t| {
+        let q = t.map(|v| b.pos[v as usize]);
+        triangle_normal(q[0], q[1], q[2]) == Vec3::ZERO
+    });
+    !degenerate && fold_margin(b, p, cavity) >= 0.0
 }
 
 #[cfg(test)]
@@ -366,6 +399,33 @@ mod tests {
         let (inserted, tris) = square_over(Vec3::new(0.52, 0.5, 0.03));
         assert_eq!(inserted, 1);
         assert_eq!(tris, vec![[0, 1, 4], [0, 4, 3], [1, 2, 4], [2, 3, 4]]);
+    }
+
+    #[test]
+    fn a_point_over_the_middle_of_a_rim_fan_goes_in() {
+        // Three triangles around vertex 0 on the rim of a half disk; the point stands over the
+        // middle one, which cannot be taken out alone (vertex 0's fan would split in two).
+        let ring = |deg: f32| Vec3::new(deg.to_radians().cos(), deg.to_radians().sin(), 0.0);
+        let pos = [
+            Vec3::ZERO,
+            ring(0.0),
+            ring(60.0),
+            ring(120.0),
+            ring(180.0),
+            Vec3::new(0.0, 0.58, 0.02),
+        ];
+        let cloud = TinyCloud::new(&pos);
+        let mut b = cloud.builder();
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        b.insert_grown(&[[0, 1, 2], [0, 2, 3], [0, 3, 4]], &mut rep, 0.0)
+            .unwrap();
+        assert_eq!(insert_covered_points(&mut b, &mut rep).unwrap(), 1);
+        assert_eq!(
+            canonical_triangles(&b.mesh),
+            vec![[0, 1, 2], [0, 2, 5], [0, 3, 4], [0, 5, 3], [2, 3, 5]]
+        );
+        assert!(b.mesh.is_interior(5));
     }
 
     #[test]

@@ -353,6 +353,14 @@ impl Mesh {
             self.prev[b as usize] = a;
             self.front_tri[a as usize] = other;
         }
+        self.unlink_triangle(t);
+        true
+    }
+
+    /// Takes triangle `t` out of its corners' fans and marks it removed, leaving the front
+    /// links to the caller.
+    fn unlink_triangle(&mut self, t: u32) {
+        let tri = self.tris[t as usize];
         for (i, &x) in tri.iter().enumerate() {
             let corner = 3 * t + i as u32;
             let mut at = self.first_corner[x as usize];
@@ -378,12 +386,122 @@ impl Mesh {
             };
         }
         self.tris[t as usize] = [NONE; 3];
-        true
     }
 
     /// The triangles that were not removed.
     pub(crate) fn live_triangles(&self) -> Vec<[u32; 3]> {
         self.tris.iter().copied().filter(|t| t[0] != NONE).collect()
+    }
+}
+
+/// Replacing triangles by others in one step (a point's cavity by its fan, see `covered`).
+/// Where the cavity reaches a front vertex in the middle of its fan, taking the cavity out one
+/// triangle at a time would split that fan in two on the way (a bowtie, which the front links
+/// cannot hold), though the fan that replaces the cavity joins it again.
+impl Mesh {
+    /// Whether, with triangles `old` replaced by `new`, every vertex of either keeps one fan
+    /// (a disk, or a wedge open on one side) with each of its edges once in each direction, so
+    /// every edge has at most two triangles, oriented alike; no vertex may be left bare.
+    pub(crate) fn replacement_keeps_manifold(&self, old: &[u32], new: &[[u32; 3]]) -> bool {
+        if old.iter().any(|&t| self.tris[t as usize][0] == NONE)
+            || new
+                .iter()
+                .any(|t| t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
+        {
+            return false;
+        }
+        // Each triangle at v as (a, b), its corners after v in order: it follows the one
+        // ending at a and precedes the one starting at b.
+        let mut fan: Vec<(u32, u32)> = Vec::new();
+        for v in self.touched_by(old, new) {
+            fan.clear();
+            let kept = self.triangles_at(v).filter(|t| !old.contains(t));
+            fan.extend(kept.map(|t| after(self.tris[t as usize], v)));
+            fan.extend(new.iter().filter(|t| t.contains(&v)).map(|&t| after(t, v)));
+            let n = fan.len();
+            let twice =
+                (0..n).any(|i| (i + 1..n).any(|j| fan[i].0 == fan[j].0 || fan[i].1 == fan[j].1));
+            if n == 0 || twice {
+                return false;
+            }
+            let mut starts = (0..n).filter(|&i| !fan.iter().any(|f| f.1 == fan[i].0));
+            let start = starts.next().unwrap_or(0);
+            if starts.next().is_some() {
+                return false;
+            }
+            let (mut at, mut walked) = (start, 1);
+            while let Some(next) = fan.iter().position(|f| f.0 == fan[at].1) {
+                if next == start || walked > n {
+                    break;
+                }
+                (at, walked) = (next, walked + 1);
+            }
+            if walked != n {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The corners of triangles `old` and `new`, sorted, each once.
+    pub(crate) fn touched_by(&self, old: &[u32], new: &[[u32; 3]]) -> Vec<u32> {
+        let mut touched: Vec<u32> = old
+            .iter()
+            .flat_map(|&t| self.tris[t as usize])
+            .chain(new.iter().flatten().copied())
+            .collect();
+        touched.sort_unstable();
+        touched.dedup();
+        touched
+    }
+
+    /// Takes triangles `old` out of the fans; the front links stay as they were, stale, until
+    /// `link_triangles` puts the replacement in.
+    pub(crate) fn unlink_triangles(&mut self, old: &[u32]) {
+        for &t in old {
+            self.unlink_triangle(t);
+        }
+    }
+
+    /// Adds `tris` and rebuilds the front links at the vertices `touched` (every corner of the
+    /// triangles unlinked and added): an edge with one triangle is a front edge.
+    pub(crate) fn link_triangles(
+        &mut self,
+        tris: &[[u32; 3]],
+        positions: &[Vec3],
+        touched: &[u32],
+    ) {
+        for t in tris {
+            self.push_triangle(*t, positions);
+        }
+        for &v in touched {
+            self.next[v as usize] = NONE;
+            self.prev[v as usize] = NONE;
+            self.front_tri[v as usize] = NONE;
+        }
+        for &v in touched {
+            let fan: Vec<u32> = self.triangles_at(v).collect();
+            for t in fan {
+                let tri = self.tris[t as usize];
+                for i in 0..3 {
+                    let (x, y) = (tri[i], tri[(i + 1) % 3]);
+                    if (x == v || y == v) && self.triangle_holding(y, x).is_none() {
+                        self.next[y as usize] = x;
+                        self.prev[x as usize] = y;
+                        self.front_tri[y as usize] = t;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The corners of `t` after `v`, in order.
+fn after(t: [u32; 3], v: u32) -> (u32, u32) {
+    match t.iter().position(|&x| x == v) {
+        Some(0) => (t[1], t[2]),
+        Some(1) => (t[2], t[0]),
+        _ => (t[0], t[1]),
     }
 }
 
@@ -469,6 +587,58 @@ mod tests {
         assert_eq!((m.next[0], m.next[2], m.next[1]), (2, 1, 0));
         assert_eq!(m.live_triangles(), vec![[0, 1, 2]]);
         assert!(m.check_patch(&[[0, 2, 3]]).is_some());
+    }
+
+    /// Three triangles around vertex 0 on the rim of a half disk, and the centre of the
+    /// middle one as a free vertex 5.
+    fn half_fan() -> (Vec<Vec3>, Mesh) {
+        let ring = |deg: f32| Vec3::new(deg.to_radians().cos(), deg.to_radians().sin(), 0.0);
+        let p = vec![
+            Vec3::ZERO,
+            ring(0.0),
+            ring(60.0),
+            ring(120.0),
+            ring(180.0),
+            Vec3::new(0.0, 0.58, 0.0),
+        ];
+        let mut m = Mesh::new(p.len());
+        m.insert_grown(&[[0, 1, 2], [0, 2, 3], [0, 3, 4]], &p, &mut || Ok(()))
+            .unwrap();
+        (p, m)
+    }
+
+    #[test]
+    fn a_triangle_in_the_middle_of_a_rim_fan_is_replaced_in_one_step() {
+        let (p, mut m) = half_fan();
+        // Taken out alone, it would split vertex 0's fan in two.
+        assert!(!m.replacement_keeps_manifold(&[1], &[]));
+        assert!(!m.remove_triangle(1));
+        // Replaced by the fan from the free vertex, the fan at 0 is one wedge again.
+        let fan = [[0, 2, 5], [2, 3, 5], [3, 0, 5]];
+        assert!(m.replacement_keeps_manifold(&[1], &fan));
+        let touched = m.touched_by(&[1], &fan);
+        m.unlink_triangles(&[1]);
+        m.link_triangles(&fan, &p, &touched);
+        assert_eq!(m.live_triangles().len(), 5);
+        // The rim is as it was: 4 → 3 → 2 → 1 → 0 → 4 along the front, 5 inside.
+        assert_eq!(
+            [m.next[4], m.next[3], m.next[2], m.next[1], m.next[0]],
+            [3, 2, 1, 0, 4]
+        );
+        assert!(m.is_interior(5));
+        assert_eq!(m.triangles_at(0).count(), 4);
+    }
+
+    #[test]
+    fn a_replacement_that_repeats_a_half_edge_or_strands_a_vertex_is_refused() {
+        let (_, m) = half_fan();
+        // (0, 2, 5) and (0, 2, 3) both hold 0 → 2 with the middle one kept.
+        assert!(!m.replacement_keeps_manifold(&[0], &[[0, 2, 5], [2, 1, 5]]));
+        // Taking out the first triangle for nothing leaves vertex 1 bare.
+        assert!(!m.replacement_keeps_manifold(&[0], &[]));
+        // The last one: vertex 4 would be bare too. Put back as it was, it is fine.
+        assert!(!m.replacement_keeps_manifold(&[2], &[]));
+        assert!(m.replacement_keeps_manifold(&[2], &[[0, 3, 4]]));
     }
 
     #[test]

@@ -589,6 +589,173 @@ mod tests {
         assert!(m.check_patch(&[[0, 2, 3]]).is_some());
     }
 
+    /// Whether a triangle list is edge- and vertex-manifold around `vertices`, judged another
+    /// way than `replacement_keeps_manifold`: every half-edge once, and each vertex's link (the
+    /// edges opposite it) one path or one cycle.
+    fn manifold_at(tris: &[[u32; 3]], vertices: &[u32]) -> bool {
+        let mut all: Vec<(u32, u32)> = tris
+            .iter()
+            .flat_map(|&t| (0..3).map(move |i| (t[i], t[(i + 1) % 3])))
+            .collect();
+        all.sort_unstable();
+        if all.windows(2).any(|w| w[0] == w[1]) {
+            return false;
+        }
+        vertices.iter().all(|&v| {
+            let link: Vec<(u32, u32)> = tris
+                .iter()
+                .filter(|t| t.contains(&v))
+                .map(|&t| after(t, v))
+                .collect();
+            let mut ends: Vec<u32> = link.iter().flat_map(|&(a, b)| [a, b]).collect();
+            ends.sort_unstable();
+            let mut points = ends.clone();
+            points.dedup();
+            let degree_ok = points
+                .iter()
+                .all(|p| ends.iter().filter(|&e| e == p).count() <= 2);
+            // Connected: grow from the first link edge.
+            let mut reached = vec![link.first().map_or(NONE, |e| e.0)];
+            let mut grew = true;
+            while grew {
+                grew = false;
+                for &(a, b) in &link {
+                    for (x, y) in [(a, b), (b, a)] {
+                        if reached.contains(&x) && !reached.contains(&y) {
+                            reached.push(y);
+                            grew = true;
+                        }
+                    }
+                }
+            }
+            let path_or_cycle = link.len() == points.len() || link.len() + 1 == points.len();
+            !link.is_empty() && degree_ok && reached.len() == points.len() && path_or_cycle
+        })
+    }
+
+    #[test]
+    fn replacements_agree_with_a_brute_force_manifold_check_and_relink_the_front() {
+        // A 6 × 6 grid, two triangles per square, with random triangles taken out (each as
+        // `remove_triangle` allows), then a random connected cavity replaced by the fan from a
+        // free vertex 36 to its rim: as it is, less one triangle, with a kept triangle once
+        // more, or over a cavity that holds a vertex's whole star.
+        let side = 6u32;
+        let p: Vec<Vec3> = (0..side * side)
+            .map(|i| Vec3::new((i % side) as f32, (i / side) as f32, 0.0))
+            .chain([Vec3::new(2.5, 2.5, 0.3)])
+            .collect();
+        let free = side * side;
+        let mut grid = Vec::new();
+        for y in 0..side - 1 {
+            for x in 0..side - 1 {
+                let a = y * side + x;
+                let (b, c, d) = (a + 1, a + side + 1, a + side);
+                grid.push([a, b, c]);
+                grid.push([a, c, d]);
+            }
+        }
+        let mut state = 12345u64;
+        let mut rand = |n: usize| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) as usize) % n
+        };
+        let (mut accepted, mut refused) = (0, 0);
+        for _ in 0..600 {
+            let mut m = Mesh::new(p.len());
+            m.insert_grown(&grid, &p, &mut || Ok(())).unwrap();
+            for _ in 0..rand(12) {
+                m.remove_triangle(rand(grid.len()) as u32);
+            }
+            let live: Vec<u32> = (0..m.tris.len() as u32)
+                .filter(|&t| m.tris[t as usize][0] != NONE)
+                .collect();
+            let mode = rand(5);
+            let mut cavity = vec![live[rand(live.len())]];
+            if mode == 2 {
+                // The whole star of one of the seed's corners: an interior one is left bare.
+                let v = m.tris[cavity[0] as usize][rand(3)];
+                cavity = m.triangles_at(v).collect();
+            }
+            for _ in 0..rand(5) {
+                let t = m.tris[cavity[rand(cavity.len())] as usize];
+                let k = rand(3);
+                if let Some(across) = m.triangle_holding(t[(k + 1) % 3], t[k])
+                    && !cavity.contains(&across)
+                {
+                    cavity.push(across);
+                }
+            }
+            let old: Vec<[u32; 3]> = cavity.iter().map(|&t| m.tris[t as usize]).collect();
+            let rim: Vec<(u32, u32)> = old
+                .iter()
+                .flat_map(|t| (0..3).map(move |i| (t[i], t[(i + 1) % 3])))
+                .filter(|&(x, y)| !old.iter().any(|s| has_half_edge(s, y, x)))
+                .collect();
+            let mut fan: Vec<[u32; 3]> = rim.iter().map(|&(x, y)| [x, y, free]).collect();
+            match mode {
+                0 if !fan.is_empty() => {
+                    fan.remove(rand(fan.len()));
+                }
+                1 => {
+                    // A kept triangle again: its half-edges twice.
+                    let kept: Vec<&u32> = live.iter().filter(|t| !cavity.contains(t)).collect();
+                    if let Some(&&t) = kept.get(rand(kept.len().max(1))) {
+                        fan.push(m.tris[t as usize]);
+                    }
+                }
+                _ => {}
+            }
+            let after_tris: Vec<[u32; 3]> = live
+                .iter()
+                .filter(|t| !cavity.contains(t))
+                .map(|&t| m.tris[t as usize])
+                .chain(fan.iter().copied())
+                .collect();
+            let touched = m.touched_by(&cavity, &fan);
+            let expected = manifold_at(&after_tris, &touched);
+            assert_eq!(
+                m.replacement_keeps_manifold(&cavity, &fan),
+                expected,
+                "cavity {old:?}, fan {fan:?}"
+            );
+            if !expected {
+                refused += 1;
+                continue;
+            }
+            accepted += 1;
+            m.unlink_triangles(&cavity);
+            m.link_triangles(&fan, &p, &touched);
+            let mut now = m.live_triangles();
+            let mut want = after_tris.clone();
+            now.sort_unstable();
+            want.sort_unstable();
+            assert_eq!(now, want);
+            // The front: every edge with one triangle, against its orientation, and no other.
+            for v in 0..p.len() as u32 {
+                let border = after_tris.iter().find_map(|t| {
+                    (0..3).map(|i| (t[i], t[(i + 1) % 3])).find(|&(x, y)| {
+                        x == v && !after_tris.iter().any(|s| has_half_edge(s, y, x))
+                    })
+                });
+                match border {
+                    Some((x, y)) => {
+                        assert_eq!((m.next[y as usize], m.prev[x as usize]), (x, y));
+                        let t = m.tris[m.front_tri[y as usize] as usize];
+                        assert!(has_half_edge(&t, x, y));
+                    }
+                    None => assert_eq!(m.prev[v as usize], NONE, "vertex {v}"),
+                }
+            }
+        }
+        // Both verdicts come up often enough to mean something.
+        assert!(
+            accepted > 100 && refused > 50,
+            "{accepted} accepted, {refused} refused"
+        );
+    }
+
     /// Three triangles around vertex 0 on the rim of a half disk, and the centre of the
     /// middle one as a free vertex 5.
     fn half_fan() -> (Vec<Vec3>, Mesh) {

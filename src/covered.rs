@@ -19,12 +19,12 @@
 //! must be a disk that frees no vertex, and only points whose neighbour list holds every
 //! corner of it are taken, so no edge joins two layers the layer split separated.
 //!
-//! A cavity that reaches the mesh's boundary in the middle of a vertex's fan (a point next to
-//! a hole of a raw scan, over a triangle whose corner is on the hole's rim) cannot be taken out
-//! one triangle at a time: the vertex's fan would split in two on the way, which the front
-//! cannot hold, though the point's fan joins it again. Such a cavity is replaced in one step
-//! (`Builder::replace_if_clear`) under the same checks (raw bunny scans: 3428 → 2698 points
-//! left out, 99.05% → 99.26% used).
+//! The cavity is replaced by the fan in one step (`Builder::replace_if_clear`): one that reaches
+//! the mesh's boundary in the middle of a vertex's fan (a point next to a hole of a raw scan,
+//! over a triangle whose corner is on the hole's rim) cannot be taken out one triangle at a
+//! time, since the vertex's fan would split in two on the way, which the front cannot hold,
+//! though the point's fan joins it again (raw bunny scans: 3428 → 2698 points left out, 99.05%
+//! → 99.26% used, when such cavities were first let in).
 //!
 //! Where the fan over that cavity folds more than it may (against the triangles around it or
 //! within itself), the cavity takes in, one at a time, the triangle across its rim that makes
@@ -305,48 +305,13 @@ fn rim_edges(tris: &[[u32; 3]]) -> Vec<(u32, u32)> {
 }
 
 /// Replaces the cavity by the fan from `p` to its rim if that fan passes the checks; returns
-/// whether it did. Nothing changes when it does not.
+/// whether it did. Nothing changes when it does not. The replacement is one step: a cavity
+/// that reaches the front in the middle of a vertex's fan cannot be taken out one triangle at a
+/// time (that fan would split in two on the way), though the fan from `p` joins it again.
 fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
     let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
     let fan = fan_over(&old, p);
-    let limits = fan_limits(b, &fan);
-    // Out in any order the mesh allows (a triangle whose removal would pinch a vertex waits
-    // for its neighbours); what was taken goes back, last first, when the fan fails.
-    let mut taken: Vec<usize> = Vec::new();
-    let mut progress = true;
-    while progress && taken.len() < cavity.len() {
-        progress = false;
-        for (i, &t) in cavity.iter().enumerate() {
-            if !taken.contains(&i) && b.mesh.remove_triangle(t) {
-                taken.push(i);
-                progress = true;
-            }
-        }
-    }
-    if taken.len() == cavity.len() && b.patch_is_valid(&fan, limits) {
-        b.mesh.apply_patch(&fan, b.pos);
-        return true;
-    }
-    for &i in taken.iter().rev() {
-        b.restore_triangle(old[i]);
-    }
-    // A cavity that reaches the front in the middle of a vertex's fan cannot be taken out one
-    // triangle at a time (the fan would split in two on the way), though the fan from `p` joins
-    // it again: it is replaced in one step, under the same checks. On the raw bunny scans all
-    // 965 cavities taken out in vain touched the front.
-    if taken.len() == cavity.len() {
-        return false;
-    }
-    // The triangles put back have new indices.
-    let Some(cavity) = old
-        .iter()
-        .map(|t| b.mesh.triangle_holding(t[0], t[1]))
-        .collect::<Option<Vec<u32>>>()
-    else {
-        return false;
-    };
-    fan_folds_within(b, p, &cavity, &fan)
-        && b.replace_if_clear(&cavity, &fan, limits.guard_stacking)
+    fan_folds_within(b, p, cavity, &fan) && b.replace_if_clear(cavity, &fan, fan_limits(b, &fan))
 }
 
 /// Whether the fan from `p` over the cavity has no degenerate triangle and folds no more than
@@ -363,6 +328,7 @@ fn fan_folds_within(b: &Builder, p: u32, cavity: &[u32], fan: &[[u32; 3]]) -> bo
 mod tests {
     use super::*;
     use crate::front::{TinyCloud, canonical_triangles};
+    use crate::mesh::Mesh;
     use crate::progress::Reporter;
     use std::ops::ControlFlow;
 
@@ -376,14 +342,21 @@ mod tests {
             Vec3::new(0.0, 1.0, 0.0),
             free,
         ];
-        let cloud = TinyCloud::new(&pos);
+        insert_into(&pos, &[[0, 1, 2], [0, 2, 3]], |inserted, mesh| {
+            (inserted, canonical_triangles(mesh))
+        })
+    }
+
+    /// The mesh `tris` over the points `pos`, each of which neighbours all the others, after the
+    /// free ones are put in: what `look` sees of it, given how many went in.
+    fn insert_into<R>(pos: &[Vec3], tris: &[[u32; 3]], look: impl FnOnce(usize, &Mesh) -> R) -> R {
+        let cloud = TinyCloud::new(pos);
         let mut b = cloud.builder();
         let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
         let mut rep = Reporter::new(&mut cb);
-        b.insert_grown(&[[0, 1, 2], [0, 2, 3]], &mut rep, 0.0)
-            .unwrap();
+        b.insert_grown(tris, &mut rep, 0.0).unwrap();
         let inserted = insert_covered_points(&mut b, &mut rep).unwrap();
-        (inserted, canonical_triangles(&b.mesh))
+        look(inserted, &b.mesh)
     }
 
     #[test]
@@ -414,18 +387,18 @@ mod tests {
             ring(180.0),
             Vec3::new(0.0, 0.58, 0.02),
         ];
-        let cloud = TinyCloud::new(&pos);
-        let mut b = cloud.builder();
-        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
-        let mut rep = Reporter::new(&mut cb);
-        b.insert_grown(&[[0, 1, 2], [0, 2, 3], [0, 3, 4]], &mut rep, 0.0)
-            .unwrap();
-        assert_eq!(insert_covered_points(&mut b, &mut rep).unwrap(), 1);
-        assert_eq!(
-            canonical_triangles(&b.mesh),
-            vec![[0, 1, 2], [0, 2, 5], [0, 3, 4], [0, 5, 3], [2, 3, 5]]
+        insert_into(
+            &pos,
+            &[[0, 1, 2], [0, 2, 3], [0, 3, 4]],
+            |inserted, mesh| {
+                assert_eq!(inserted, 1);
+                assert_eq!(
+                    canonical_triangles(mesh),
+                    vec![[0, 1, 2], [0, 2, 5], [0, 3, 4], [0, 5, 3], [2, 3, 5]]
+                );
+                assert!(mesh.is_interior(5));
+            },
         );
-        assert!(b.mesh.is_interior(5));
     }
 
     #[test]

@@ -42,30 +42,27 @@ pub(crate) fn exact(positions: &[Vec3]) -> Vec<u32> {
 /// keeps the estimate away from zero next to clusters of coincident points (the 21 copies of a
 /// pole in a latitude–longitude grid), which a nearest-neighbour distance would not.
 pub(crate) fn local_spacing(positions: &[Vec3], nbrs: &Neighbours, i: u32) -> f32 {
-    let row = nbrs.of(i);
-    let Some(&far) = row.last() else {
-        return 0.0;
-    };
-    let rk = positions[far as usize].distance(positions[i as usize]);
-    rk * (std::f32::consts::PI / row.len() as f32).sqrt()
+    spacing_from(positions, nbrs, i, nbrs.of(i).len()).unwrap_or(0.0)
+}
+
+/// The spacing the `m`-th neighbour of `i` gives (h ≈ r_m·√(π/m), see `local_spacing`), if
+/// its row holds one.
+fn spacing_from(positions: &[Vec3], nbrs: &Neighbours, i: u32, m: usize) -> Option<f32> {
+    let &j = nbrs.of(i).get(m.checked_sub(1)?)?;
+    let r = positions[j as usize].distance(positions[i as usize]);
+    Some(r * (std::f32::consts::PI / m as f32).sqrt())
 }
 
 /// How many times the cloud's typical spacing a point's own estimate may reach (see `near`): a
 /// sampling whose density varies 1:100 keeps its local estimates.
 const TYPICAL_SPACING_CAP: f32 = 100.0;
 
-/// The median over the points of the spacing their median neighbour gives (h ≈ r·√(π/m) for
-/// the m-th neighbour, as in `local_spacing`); 0 when no row holds a neighbour.
+/// The median over the points of the spacing their median neighbour gives; 0 when no row
+/// holds a neighbour.
 fn typical_spacing(positions: &[Vec3], nbrs: &Neighbours) -> f32 {
     let mut mid: Vec<f32> = (0..positions.len() as u32)
         .into_par_iter()
-        .filter_map(|i| {
-            let row = nbrs.of(i);
-            let m = row.len().div_ceil(2);
-            let &j = row.get(m.checked_sub(1)?)?;
-            let r = positions[j as usize].distance(positions[i as usize]);
-            Some(r * (std::f32::consts::PI / m as f32).sqrt())
-        })
+        .filter_map(|i| spacing_from(positions, nbrs, i, nbrs.of(i).len().div_ceil(2)))
         .collect();
     if mid.is_empty() {
         return 0.0;

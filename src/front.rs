@@ -636,24 +636,25 @@ impl<'a> Builder<'a> {
     }
 
     /// Replaces mesh triangles `old` by `new` in one step (see `Mesh::replacement_keeps_manifold`)
-    /// if every vertex keeps one fan, no edge joins two layers the layer split separated, and
-    /// `new` meets no other triangle (the intersection guard, with the stacking guard if
-    /// `stacking`); returns whether it did. Nothing changes when it does not. The folds are for
-    /// the caller to judge.
+    /// if every vertex keeps one fan and `new` passes the layer and intersection checks of
+    /// `limits` (with `old` out); returns whether it did. Nothing changes when it does not. The
+    /// folds, the shape and the point guard are for the caller to judge.
     pub(crate) fn replace_if_clear(
         &mut self,
         old: &[u32],
         new: &[[u32; 3]],
-        stacking: bool,
+        limits: PatchLimits,
     ) -> bool {
-        if !self.mesh.replacement_keeps_manifold(old, new) || self.joins_layers(new) {
+        if !self.mesh.replacement_keeps_manifold(old, new)
+            || (limits.keep_layers_apart && self.joins_layers(new))
+        {
             return false;
         }
         let touched = self.mesh.touched_by(old, new);
         let kept: Vec<[u32; 3]> = old.iter().map(|&t| self.mesh.tris[t as usize]).collect();
         self.mesh.unlink_triangles(old);
         // With `old` out, the guard looks at the mesh `new` goes into; it reads no front link.
-        let clear = !self.patch_intersects(new, false, stacking);
+        let clear = !self.patch_intersects(new, limits.wide_guard, limits.guard_stacking);
         let put = if clear { new } else { &kept[..] };
         self.mesh.link_triangles(put, self.pos, &touched);
         clear

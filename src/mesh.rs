@@ -424,11 +424,11 @@ impl Mesh {
             if n == 0 || twice {
                 return false;
             }
-            let mut starts = (0..n).filter(|&i| !fan.iter().any(|f| f.1 == fan[i].0));
-            let start = starts.next().unwrap_or(0);
-            if starts.next().is_some() {
-                return false;
-            }
+            // From the triangle nothing precedes (any, around a disk): one walk must visit all;
+            // a second piece of fan is never reached.
+            let start = (0..n)
+                .find(|&i| !fan.iter().any(|f| f.1 == fan[i].0))
+                .unwrap_or(0);
             let (mut at, mut walked) = (start, 1);
             while let Some(next) = fan.iter().position(|f| f.0 == fan[at].1) {
                 if next == start || walked > n {

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """A simulated terrestrial laser scan, for the README's anisotropic-sampling figures:
 
-    simulated_tls.py OUT.ply [--step DEG] [--noise M] [--seed N]
+    simulated_tls.py OUT.ply [--step DEG] [--noise M] [--seed N] [--radius M]
 
-One scanner 1.8 m over a ground disc of radius 25 m, with a box building ([8, 14] x [-3, 3] x
+One scanner 1.8 m over a ground disc of radius `--radius` m (default 25), with a box building ([8, 14] x [-3, 3] x
 [0, 5] m) and a pole (radius 0.15 m, 4 m tall, at (4, 5)); rays on an azimuth x elevation grid
 of `--step` degrees (default 0.35) from -60 to +40 degrees, each hit moved by Gaussian noise of
 `--noise` metres (default 0.002) per coordinate. The ground's rings lie r^2 * step / 1.8 apart
@@ -15,17 +15,16 @@ import argparse
 import numpy as np
 
 SCANNER = np.array([0.0, 0.0, 1.8])
-GROUND_RADIUS = 25.0
 BOX = (np.array([8.0, -3.0, 0.0]), np.array([14.0, 3.0, 5.0]))
 POLE = (np.array([4.0, 5.0]), 0.15, 4.0)
 
 
-def ground_hits(d):
+def ground_hits(d, radius):
     t = np.full(len(d), np.inf)
     down = d[:, 2] < 0
     t[down] = -SCANNER[2] / d[down, 2]
     hit = SCANNER + np.where(np.isfinite(t), t, 0.0)[:, None] * d
-    t[np.hypot(hit[:, 0], hit[:, 1]) > GROUND_RADIUS] = np.inf
+    t[np.hypot(hit[:, 0], hit[:, 1]) > radius] = np.inf
     return t
 
 
@@ -57,13 +56,14 @@ def main():
     ap.add_argument("--step", type=float, default=0.35, help="angular step, degrees")
     ap.add_argument("--noise", type=float, default=0.002, help="noise per coordinate, metres")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--radius", type=float, default=25.0, help="ground disc radius, metres")
     args = ap.parse_args()
     step = np.radians(args.step)
     azimuth = np.arange(0, 2 * np.pi, step)
     elevation = np.arange(np.radians(-60), np.radians(40), step)
     a, e = np.meshgrid(azimuth, elevation)
     d = np.stack([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)], -1).reshape(-1, 3)
-    t = np.minimum(np.minimum(ground_hits(d), box_hits(d)), pole_hits(d))
+    t = np.minimum(np.minimum(ground_hits(d, args.radius), box_hits(d)), pole_hits(d))
     hit = np.isfinite(t)
     p = SCANNER + t[hit, None] * d[hit]
     p += np.random.default_rng(args.seed).normal(0.0, args.noise, p.shape)

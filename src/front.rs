@@ -837,7 +837,13 @@ impl<'a> Builder<'a> {
             if let Some(s) = self.rules.evaluate(pu, pv, pc, n_old)
                 && self.within_reach(u, c)
                 && self.within_reach(v, c)
-                && (!s.stretched || *on_a_row.get_or_insert_with(|| self.edge_on_a_row(u, v)))
+                && match s.flat_at {
+                    // A flat move stands on its short edge, end to candidate.
+                    Some(at_u) => self.edge_on_a_row(if at_u { u } else { v }, c),
+                    None => {
+                        !s.stretched || *on_a_row.get_or_insert_with(|| self.edge_on_a_row(u, v))
+                    }
+                }
             {
                 cands.push((s.score, c));
             }

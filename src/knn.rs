@@ -267,6 +267,23 @@ pub(crate) fn compute(
         reporter.tick(Stage::Neighbours, done as f32 / n as f32)?;
     }
     // Points whose neighbourhood was too sparse for the budget: coarser grids until exact.
+    refine_on_coarser_grids(positions, grid, k, pending, workers, reporter, |i, row| {
+        ids[i as usize * k..(i as usize + 1) * k].copy_from_slice(row);
+    })?;
+    Ok(Neighbours { k, ids })
+}
+
+/// Redoes the queries of `pending` (whose shell search ran out of budget) with `k` neighbours
+/// on grids `COARSEN`× coarser each time, until each is exact; hands each row to `store`.
+fn refine_on_coarser_grids(
+    positions: &[Vec3],
+    grid: &Grid,
+    k: usize,
+    mut pending: Vec<u32>,
+    workers: &Workers,
+    reporter: &mut Reporter,
+    mut store: impl FnMut(u32, &[u32]),
+) -> Result<(), Error> {
     let mut cell = grid.cell_size();
     for level in 0..MAX_LEVELS {
         if pending.is_empty() {
@@ -294,14 +311,57 @@ pub(crate) fn compute(
         });
         pending.clear();
         for (i, exact, row) in results {
-            ids[i as usize * k..(i as usize + 1) * k].copy_from_slice(&row);
+            store(i, &row);
             if !exact && !last {
                 pending.push(i);
             }
         }
         reporter.tick(Stage::Neighbours, 1.0)?;
     }
-    Ok(Neighbours { k, ids })
+    Ok(())
+}
+
+/// The `m` nearest neighbours of each of `points` (nearest first, `NONE`-padded), one row of
+/// `m` per point in the order given: the wider rows `scan_lines` looks through.
+pub(crate) fn nearest_of(
+    positions: &[Vec3],
+    grid: &Grid,
+    points: &[u32],
+    m: usize,
+    workers: &Workers,
+    reporter: &mut Reporter,
+) -> Result<Vec<u32>, Error> {
+    let m = m.min(positions.len().saturating_sub(1)).max(1);
+    let mut ids = vec![NONE; points.len() * m];
+    let incomplete: Vec<u32> = workers.run(|| {
+        ids.par_chunks_mut(m)
+            .zip(points.par_iter())
+            .enumerate()
+            .map_init(
+                || Best {
+                    k: m,
+                    items: Vec::with_capacity(m + 1),
+                },
+                |best, (slot, (row, &i))| {
+                    let exact = query(grid, positions, i, best);
+                    fill(best, row);
+                    if exact { NONE } else { slot as u32 }
+                },
+            )
+            .filter(|&s| s != NONE)
+            .collect()
+    });
+    // The coarser grids are queried by point; their rows go back to the point's slot.
+    let slot_of: std::collections::HashMap<u32, u32> = incomplete
+        .iter()
+        .map(|&s| (points[s as usize], s))
+        .collect();
+    let pending: Vec<u32> = incomplete.iter().map(|&s| points[s as usize]).collect();
+    refine_on_coarser_grids(positions, grid, m, pending, workers, reporter, |i, row| {
+        let s = slot_of[&i] as usize;
+        ids[s * m..(s + 1) * m].copy_from_slice(row);
+    })?;
+    Ok(ids)
 }
 
 fn fill(best: &Best, row: &mut [u32]) {

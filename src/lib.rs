@@ -34,6 +34,7 @@ mod params;
 mod pipeline;
 mod progress;
 mod rules;
+mod scan_lines;
 mod seed;
 mod stacking;
 mod surface_fit;

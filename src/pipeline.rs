@@ -116,6 +116,7 @@ fn run_stages(
 
     rep.force(Stage::Neighbours, 0.0)?;
     let mut nbrs = knn::compute(&pos, &grid, params.k, workers, &mut rep)?;
+    crate::scan_lines::widen_line_rows(&pos, &grid, &mut nbrs, workers, &mut rep)?;
     let tiles = grid.tiles(tiles::TILE_POINTS);
     drop(grid);
     clock.lap(Stage::Neighbours);

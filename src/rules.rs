@@ -75,8 +75,12 @@ const STRETCHED_FOLD_DEG: f32 = 20.0;
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Scored {
     pub score: f32,
-    /// Whether the candidate stands farther from the edge than `Rules::stretch_from`.
+    /// Whether the candidate stands farther from the edge than `Rules::stretch_from`, or
+    /// makes such a triangle from a short edge of its own (`flat_at`).
     pub stretched: bool,
+    /// For a candidate by one end of a long edge (see `Rules::flat_end`): true when by u,
+    /// false when by v; the triangle's short edge joins that end to the candidate.
+    pub flat_at: Option<bool>,
 }
 
 impl Rules {
@@ -143,18 +147,20 @@ impl Rules {
         }
         // Rule 2: distance to the edge (its height, since the projection is inside).
         let h2 = (cu - e * t).length_squared();
-        if h2 < self.min_height * self.min_height * len2
-            || h2 > self.max_height * self.max_height * len2
-        {
+        let flat_at = if h2 < self.min_height * self.min_height * len2 {
+            Some(self.flat_end(u, v, c)?)
+        } else if h2 > self.max_height * self.max_height * len2 {
             return None;
-        }
+        } else {
+            None
+        };
         // Rule 1: normal angle.
         let normal = e.cross(cu).normalize_or_zero();
         let cos = normal.dot(n_old);
         if normal == Vec3::ZERO || cos < self.cos_max_normal {
             return None;
         }
-        let stretched = h2 > self.stretch_from * self.stretch_from * len2;
+        let stretched = flat_at.is_some() || h2 > self.stretch_from * self.stretch_from * len2;
         if stretched && cos < self.cos_stretched_fold {
             return None;
         }
@@ -165,7 +171,31 @@ impl Rules {
         Some(Scored {
             score: angle_at(c, u, v) - FOLD_WEIGHT * fold,
             stretched,
+            flat_at,
         })
+    }
+
+    /// For a candidate c too near the edge u→v for rule 2: the end of the edge c stands by
+    /// (true for u) when the triangle is a stretched move seen from its short edge, the edge
+    /// from that end to c: the other end stands farther from it than `stretch_from` × its
+    /// length, and projects onto it within the overhang. Between two scan lines far apart,
+    /// the growth's stretched moves from the short edges along each line leave long edges
+    /// across, and the next point along either line is too near such an edge for rule 2; these
+    /// are the moves that mesh the band between two lines from the long edges.
+    fn flat_end(&self, u: Vec3, v: Vec3, c: Vec3) -> Option<bool> {
+        let at_u = c.distance_squared(u) <= c.distance_squared(v);
+        let (near, far) = if at_u { (u, v) } else { (v, u) };
+        let short = c - near;
+        let len2 = short.length_squared();
+        if len2 <= 0.0 || !self.stretch_from.is_finite() {
+            return None;
+        }
+        let reach = far - near;
+        let t = reach.dot(short) / len2;
+        let h2 = (reach - short * t).length_squared();
+        ((-self.overhang..=1.0 + self.overhang).contains(&t)
+            && h2 > self.stretch_from * self.stretch_from * len2)
+            .then_some(at_u)
     }
 }
 
@@ -241,6 +271,35 @@ mod tests {
                 .evaluate(U, V, Vec3::new(0.0, 0.8, 0.0), UP)
                 .is_some()
         );
+    }
+
+    #[test]
+    fn a_candidate_by_an_end_of_a_long_edge_is_a_flat_move_only_under_the_relaxed_rules() {
+        // A long edge across two scan lines 20 steps apart; the candidate is the next point
+        // along the line from u: 0.05 edge lengths from the edge, under rule 2's bound.
+        let (u, v) = (Vec3::ZERO, Vec3::new(0.0, 2.0, 0.0));
+        let next = Vec3::new(-0.1, 0.0, 0.0);
+        assert!(rules().evaluate(u, v, next, UP).is_none());
+        let s = rules().relaxed().evaluate(u, v, next, UP).unwrap();
+        assert_eq!(s.flat_at, Some(true));
+        assert!(s.stretched);
+        // By v, the same.
+        let by_v = Vec3::new(-0.1, 2.0, 0.0);
+        assert_eq!(
+            rules().relaxed().evaluate(u, v, by_v, UP).unwrap().flat_at,
+            Some(false)
+        );
+        // A point near the edge's middle is no flat move: its short edges are no shorter than
+        // the other end's distance.
+        assert!(
+            rules()
+                .relaxed()
+                .evaluate(u, v, Vec3::new(-0.05, 1.0, 0.0), UP)
+                .is_none()
+        );
+        // Nor one that folds past the stretched moves' bound.
+        let lifted = Vec3::new(-0.1, 0.0, 0.05);
+        assert!(rules().relaxed().evaluate(u, v, lifted, UP).is_none());
     }
 
     #[test]

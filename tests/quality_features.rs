@@ -214,6 +214,53 @@ fn scan_rows_ten_times_farther_apart_than_their_points_are_seeded_and_meshed() {
     assert!(used_share(&mesh) >= 0.98, "used {}", used_share(&mesh));
 }
 
+/// Rows as a range scanner leaves them on far ground or a probe along its passes: `rows` rows
+/// `gap` apart of 300 points 0.1 apart, each point jittered by a fifth of the step along its row
+/// (the angle encoder) but only 4% of it across (the range noise, millimetres against a step
+/// of centimetres), and 2 mm off the plane.
+fn range_scanner_rows(rows: usize, gap: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let mut out = Vec::new();
+    for j in 0..rows {
+        let shift = if j % 2 == 1 { 0.05 } else { 0.0 };
+        for i in 0..300 {
+            out.push([
+                i as f32 * 0.1 + shift + 0.02 * (rng.next_f32() - 0.5),
+                j as f32 * gap + 0.004 * (rng.next_f32() - 0.5),
+                0.002 * (rng.next_f32() - 0.5),
+            ]);
+        }
+    }
+    out
+}
+
+#[test]
+fn scan_rows_fifteen_and_thirty_times_farther_apart_than_their_points_mesh_as_one_sheet() {
+    // Past about twelve steps apart, a point's 24 nearest all lie on its own row, and no move
+    // joined two rows (15×: 40 triangles in 10 islands, 99% of the points unused; 30×: not one
+    // triangle).
+    // Such rows are rebuilt with the nearest points off their line (`scan_lines`), and the
+    // long edges across are expanded to the next point along either row (`Rules::flat_end`).
+    // (Rows scattered across by 40% of their step, as `scan_rows` makes them, still leave 9% of
+    // their points unused at 15×: a scatter no range scanner has.)
+    for gap in [1.5, 3.0] {
+        let points = range_scanner_rows(20, gap, &mut Rng(5));
+        let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+        let report = assert_clean(&points, &mesh);
+        assert_eq!(mesh.summary.components, 1, "gap {gap}: {:?}", mesh.summary);
+        assert_eq!(
+            mesh.summary.boundary_loops, 1,
+            "gap {gap}: {:?}",
+            mesh.summary
+        );
+        assert_eq!(genus(&report), 0, "gap {gap}");
+        assert!(
+            used_share(&mesh) >= 0.995,
+            "gap {gap}: used {}",
+            used_share(&mesh)
+        );
+    }
+}
+
 /// The lattice points (spacing `h`) on the surface of a union of boxes: in one of them, and
 /// not inside the union (some corner of the cell of half-spacing around the point is out).
 fn gridded_boxes(boxes: &[([f32; 3], [f32; 3])], h: f32) -> Vec<[f32; 3]> {

@@ -261,6 +261,28 @@ fn scan_rows_fifteen_and_thirty_times_farther_apart_than_their_points_mesh_as_on
     }
 }
 
+#[test]
+fn a_cylinder_probed_in_rings_nineteen_steps_apart_comes_out_as_one_tube() {
+    // A probe's circular passes round a bore: 13 rings 0.4 apart of 300 points (0.021 apart),
+    // jittered by a twentieth of a step. Before the wider rows not one triangle was made.
+    let mut rng = Rng(9);
+    let mut points = Vec::new();
+    for ring in 0..13 {
+        for i in 0..300 {
+            let a = (i as f32 + 0.05 * (rng.next_f32() - 0.5)) * std::f32::consts::TAU / 300.0;
+            let z = ring as f32 * 0.4 + 0.0004 * (rng.next_f32() - 0.5);
+            points.push([a.cos(), a.sin(), z]);
+        }
+    }
+    let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+    let report = assert_clean(&points, &mesh);
+    assert_eq!(mesh.summary.components, 1, "{:?}", mesh.summary);
+    // The two rims, and no handle: an open tube.
+    assert_eq!(mesh.summary.boundary_loops, 2, "{:?}", mesh.summary);
+    assert_eq!(genus(&report), 0);
+    assert!(used_share(&mesh) >= 0.995, "used {}", used_share(&mesh));
+}
+
 /// The lattice points (spacing `h`) on the surface of a union of boxes: in one of them, and
 /// not inside the union (some corner of the cell of half-spacing around the point is out).
 fn gridded_boxes(boxes: &[([f32; 3], [f32; 3])], h: f32) -> Vec<[f32; 3]> {

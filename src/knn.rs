@@ -40,33 +40,70 @@ impl Neighbours {
     }
 }
 
-/// A bounded list of the best (distance², index) pairs, sorted ascending.
+/// The best k (distance², index) pairs of a shell search. Offers below the current k-th go
+/// into an unsorted buffer, cut back to the k best by selection whenever it doubles: an
+/// insertion into a sorted list costs up to k moves per offer, which at the wide rows'
+/// k = 96 was most of their search. `items` holds the answer, sorted, once `finish` is called
+/// (or once `query_in_block` fills it directly).
 struct Best {
     k: usize,
     items: Vec<(f32, u32)>,
+    keys: Vec<u64>,
+    /// Every key kept is below it: the k-th best key once k are known.
+    bound: u64,
 }
 
 impl Best {
+    fn new(k: usize) -> Best {
+        Best {
+            k,
+            items: Vec::with_capacity(k),
+            keys: Vec::with_capacity(2 * k + 1),
+            bound: u64::MAX,
+        }
+    }
     fn clear(&mut self) {
         self.items.clear();
+        self.keys.clear();
+        self.bound = u64::MAX;
     }
-    fn worst(&self) -> f32 {
-        if self.items.len() < self.k {
+    /// Keeps the k best keys only, and bounds the next offers by the k-th.
+    fn cut(&mut self) {
+        if self.keys.len() > self.k {
+            self.keys.select_nth_unstable(self.k - 1);
+            self.keys.truncate(self.k);
+        }
+        if self.keys.len() == self.k {
+            self.bound = self.keys.iter().copied().max().unwrap_or(u64::MAX);
+        }
+    }
+    fn worst(&mut self) -> f32 {
+        self.cut();
+        if self.keys.len() < self.k {
             f32::INFINITY
         } else {
-            self.items[self.k - 1].0
+            f32::from_bits((self.bound >> 32) as u32)
         }
     }
     fn offer(&mut self, d2: f32, j: u32) {
-        if self.items.len() == self.k {
-            let w = self.items[self.k - 1];
-            if (d2, j) >= w {
-                return;
+        let key = distance_key(d2, j);
+        if key < self.bound {
+            self.keys.push(key);
+            if self.keys.len() >= 2 * self.k {
+                self.cut();
             }
-            self.items.pop();
         }
-        let at = self.items.partition_point(|&e| e < (d2, j));
-        self.items.insert(at, (d2, j));
+    }
+    /// Sorts the k best into `items`.
+    fn finish(&mut self) {
+        self.cut();
+        self.keys.sort_unstable();
+        self.items.clear();
+        self.items.extend(
+            self.keys
+                .iter()
+                .map(|&key| (f32::from_bits((key >> 32) as u32), key as u32)),
+        );
     }
 }
 
@@ -88,10 +125,7 @@ struct Scratch {
 impl Scratch {
     fn new(k: usize) -> Scratch {
         Scratch {
-            best: Best {
-                k,
-                items: Vec::with_capacity(k + 1),
-            },
+            best: Best::new(k),
             block: Block {
                 cell: None,
                 ids: Vec::new(),
@@ -217,10 +251,12 @@ fn query(grid: &Grid, positions: &[Vec3], i: u32, best: &mut Best) -> bool {
         // Every point not yet seen is at least this far away.
         let reach = r as f32 * s + wall;
         if best.worst() <= reach * reach {
+            best.finish();
             return true;
         }
         let next_shell = (2 * r as usize + 3).pow(3) - (2 * r as usize + 1).pow(3);
         if visited + next_shell > CELL_BUDGET {
+            best.finish();
             return false;
         }
         r += 1;
@@ -267,14 +303,57 @@ pub(crate) fn compute(
         reporter.tick(Stage::Neighbours, done as f32 / n as f32)?;
     }
     // Points whose neighbourhood was too sparse for the budget: coarser grids until exact.
-    refine_on_coarser_grids(positions, grid, k, pending, workers, reporter, |i, row| {
-        ids[i as usize * k..(i as usize + 1) * k].copy_from_slice(row);
-    })?;
+    refine_on_coarser_grids(
+        positions,
+        grid,
+        k,
+        pending,
+        workers,
+        reporter,
+        |batch, rows| {
+            for (&i, row) in batch.iter().zip(rows.chunks(k)) {
+                ids[i as usize * k..(i as usize + 1) * k].copy_from_slice(row);
+            }
+        },
+    )?;
     Ok(Neighbours { k, ids })
 }
 
+/// Points queried per batch by `query_batch`: its rows (`m` each) stay a few megabytes,
+/// whatever the cloud's size.
+const BATCH: usize = 1 << 15;
+
+/// The rows of `m` neighbours of `points` on `grid`, in parallel, into `rows`; returns the
+/// points whose search ran out of its cell budget.
+fn query_batch(
+    positions: &[Vec3],
+    grid: &Grid,
+    points: &[u32],
+    m: usize,
+    rows: &mut Vec<u32>,
+    workers: &Workers,
+) -> Vec<u32> {
+    rows.clear();
+    rows.resize(points.len() * m, NONE);
+    workers.run(|| {
+        rows.par_chunks_mut(m)
+            .zip(points.par_iter())
+            .map_init(
+                || Best::new(m),
+                |best, (row, &i)| {
+                    let exact = query(grid, positions, i, best);
+                    fill(best, row);
+                    if exact { NONE } else { i }
+                },
+            )
+            .filter(|&i| i != NONE)
+            .collect()
+    })
+}
+
 /// Redoes the queries of `pending` (whose shell search ran out of budget) with `k` neighbours
-/// on grids `COARSEN`× coarser each time, until each is exact; hands each row to `store`.
+/// on grids `COARSEN`× coarser each time, until each is exact; hands each batch of points and
+/// their rows to `store`.
 fn refine_on_coarser_grids(
     positions: &[Vec3],
     grid: &Grid,
@@ -282,9 +361,10 @@ fn refine_on_coarser_grids(
     mut pending: Vec<u32>,
     workers: &Workers,
     reporter: &mut Reporter,
-    mut store: impl FnMut(u32, &[u32]),
+    mut store: impl FnMut(&[u32], &[u32]),
 ) -> Result<(), Error> {
     let mut cell = grid.cell_size();
+    let mut rows = Vec::new();
     for level in 0..MAX_LEVELS {
         if pending.is_empty() {
             break;
@@ -292,37 +372,24 @@ fn refine_on_coarser_grids(
         cell *= COARSEN;
         let coarse = workers.run(|| Grid::with_cell_size(positions, grid.origin(), cell));
         let last = level + 1 == MAX_LEVELS || coarse.occupied_cells() <= 1;
-        let results: Vec<(u32, bool, Vec<u32>)> = workers.run(|| {
-            pending
-                .par_iter()
-                .map_init(
-                    || Best {
-                        k,
-                        items: Vec::with_capacity(k + 1),
-                    },
-                    |best, &i| {
-                        let exact = query(&coarse, positions, i, best);
-                        let mut row = vec![NONE; k];
-                        fill(best, &mut row);
-                        (i, exact, row)
-                    },
-                )
-                .collect()
-        });
-        pending.clear();
-        for (i, exact, row) in results {
-            store(i, &row);
-            if !exact && !last {
-                pending.push(i);
+        let mut still = Vec::new();
+        for batch in pending.chunks(BATCH) {
+            let inexact = query_batch(positions, &coarse, batch, k, &mut rows, workers);
+            store(batch, &rows);
+            if !last {
+                still.extend(inexact);
             }
+            reporter.tick(Stage::Neighbours, 1.0)?;
         }
-        reporter.tick(Stage::Neighbours, 1.0)?;
+        pending = still;
     }
     Ok(())
 }
 
-/// The `m` nearest neighbours of each of `points` (nearest first, `NONE`-padded), one row of
-/// `m` per point in the order given: the wider rows `scan_lines` looks through.
+/// The `m` nearest neighbours of each of `points` (nearest first, `NONE`-padded): the wider
+/// rows `scan_lines` looks through. They are handed to `store` a batch at a time (the points,
+/// then their rows, `m` each); a point whose first answer was not exact is handed again,
+/// exact, later: the last row given for a point is its answer.
 pub(crate) fn nearest_of(
     positions: &[Vec3],
     grid: &Grid,
@@ -330,38 +397,17 @@ pub(crate) fn nearest_of(
     m: usize,
     workers: &Workers,
     reporter: &mut Reporter,
-) -> Result<Vec<u32>, Error> {
+    mut store: impl FnMut(&[u32], &[u32]),
+) -> Result<(), Error> {
     let m = m.min(positions.len().saturating_sub(1)).max(1);
-    let mut ids = vec![NONE; points.len() * m];
-    let incomplete: Vec<u32> = workers.run(|| {
-        ids.par_chunks_mut(m)
-            .zip(points.par_iter())
-            .enumerate()
-            .map_init(
-                || Best {
-                    k: m,
-                    items: Vec::with_capacity(m + 1),
-                },
-                |best, (slot, (row, &i))| {
-                    let exact = query(grid, positions, i, best);
-                    fill(best, row);
-                    if exact { NONE } else { slot as u32 }
-                },
-            )
-            .filter(|&s| s != NONE)
-            .collect()
-    });
-    // The coarser grids are queried by point; their rows go back to the point's slot.
-    let slot_of: std::collections::HashMap<u32, u32> = incomplete
-        .iter()
-        .map(|&s| (points[s as usize], s))
-        .collect();
-    let pending: Vec<u32> = incomplete.iter().map(|&s| points[s as usize]).collect();
-    refine_on_coarser_grids(positions, grid, m, pending, workers, reporter, |i, row| {
-        let s = slot_of[&i] as usize;
-        ids[s * m..(s + 1) * m].copy_from_slice(row);
-    })?;
-    Ok(ids)
+    let mut rows = Vec::new();
+    let mut pending = Vec::new();
+    for batch in points.chunks(BATCH) {
+        pending.extend(query_batch(positions, grid, batch, m, &mut rows, workers));
+        store(batch, &rows);
+        reporter.tick(Stage::Neighbours, 1.0)?;
+    }
+    refine_on_coarser_grids(positions, grid, m, pending, workers, reporter, store)
 }
 
 fn fill(best: &Best, row: &mut [u32]) {

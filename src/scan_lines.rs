@@ -61,22 +61,27 @@ pub(crate) fn widen_line_rows(
     if lines.is_empty() {
         return Ok(0);
     }
+    // Ascending (the scan above keeps the order), so a point's axis is found by bisection.
     let points: Vec<u32> = lines.iter().map(|&(i, _)| i).collect();
-    let m = WIDE_ROWS * k;
-    let wide = nearest_of(pos, grid, &points, m, workers, reporter)?;
-    let m = wide.len() / points.len();
-    let rows: Vec<Vec<u32>> = workers.run(|| {
-        lines
-            .par_iter()
-            .zip(wide.par_chunks(m))
-            .map(|(&(i, axis), wide)| mixed_row(pos, i, axis, wide, k))
-            .collect()
-    });
-    for (&(i, _), row) in lines.iter().zip(&rows) {
-        let slot = &mut nbrs.ids[i as usize * k..(i as usize + 1) * k];
-        slot.fill(NONE);
-        slot[..row.len()].copy_from_slice(row);
-    }
+    let store = |batch: &[u32], wide: &[u32]| {
+        let m = wide.len() / batch.len();
+        let rows: Vec<Vec<u32>> = workers.run(|| {
+            batch
+                .par_iter()
+                .zip(wide.par_chunks(m))
+                .map(|(&i, wide)| {
+                    let axis = points.binary_search(&i).map_or(Vec3::X, |at| lines[at].1);
+                    mixed_row(pos, i, axis, wide, k)
+                })
+                .collect()
+        });
+        for (&i, row) in batch.iter().zip(&rows) {
+            let slot = &mut nbrs.ids[i as usize * k..(i as usize + 1) * k];
+            slot.fill(NONE);
+            slot[..row.len()].copy_from_slice(row);
+        }
+    };
+    nearest_of(pos, grid, &points, WIDE_ROWS * k, workers, reporter, store)?;
     Ok(lines.len())
 }
 

@@ -26,6 +26,11 @@
 //! though the point's fan joins it again (raw bunny scans: 3428 → 2698 points left out, 99.05%
 //! → 99.26% used, when such cavities were first let in).
 //!
+//! A point just outside a boundary edge (too near it for the growth's rule 2) projects just
+//! outside that edge's triangle; the fan skips the boundary rim edges the point stands beyond,
+//! so the triangle splits in two and the boundary runs through the point (raw bunny scans:
+//! 2698 → 2499 points left out).
+//!
 //! Where the fan over that cavity folds more than it may (against the triangles around it or
 //! within itself), the cavity takes in, one at a time, the triangle across its rim that makes
 //! the fan fold least, while that helps: a corner the growth bevelled with a few triangles
@@ -248,7 +253,7 @@ fn within_reach_of_plane(x: Vec3, t: [Vec3; 3]) -> Option<(Vec3, f32)> {
 /// against the limit; negative when it folds too far.
 fn fold_margin(b: &Builder, p: u32, cavity: &[u32]) -> f32 {
     let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
-    let fan = fan_over(&old, p);
+    let fan = fan_over(b, &old, p);
     let normal = |t: &[u32; 3]| {
         let q = t.map(|v| b.pos[v as usize]);
         triangle_normal(q[0], q[1], q[2])
@@ -267,9 +272,28 @@ fn fold_margin(b: &Builder, p: u32, cavity: &[u32]) -> f32 {
     worst - fan_limits(b, &fan).cos_fold
 }
 
-/// The fan from `p` to the rim of the triangles `old`.
-fn fan_over(old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
-    rim_edges(old).into_iter().map(|(x, y)| [x, y, p]).collect()
+/// The fan from `p` to the rim of the triangles `old`, but over a rim edge on the mesh's
+/// boundary that `p` stands beyond: there the fan's triangle would lie folded back over the
+/// cavity's, and the boundary runs through `p` instead. So a point just outside a boundary
+/// edge, too near it for any move of the growth (rule 2), splits that edge's triangle in two.
+fn fan_over(b: &Builder, old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
+    let normal = |t: [u32; 3]| {
+        let q = t.map(|v| b.pos[v as usize]);
+        triangle_normal(q[0], q[1], q[2])
+    };
+    rim_edges(old)
+        .into_iter()
+        .filter(|&(x, y)| {
+            let on_boundary = b.mesh.triangle_holding(y, x).is_none();
+            let beyond = || {
+                old.iter()
+                    .find(|t| has_half_edge(t, x, y))
+                    .is_some_and(|&t| normal([x, y, p]).dot(normal(t)) < 0.0)
+            };
+            !(on_boundary && beyond())
+        })
+        .map(|(x, y)| [x, y, p])
+        .collect()
 }
 
 /// The checks a fan passes: the paper's fold, or the crease pass's when it has no sliver;
@@ -310,7 +334,7 @@ fn rim_edges(tris: &[[u32; 3]]) -> Vec<(u32, u32)> {
 /// time (that fan would split in two on the way), though the fan from `p` joins it again.
 fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
     let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
-    let fan = fan_over(&old, p);
+    let fan = fan_over(b, &old, p);
     fan_folds_within(b, p, cavity, &fan) && b.replace_if_clear(cavity, &fan, fan_limits(b, &fan))
 }
 
@@ -409,5 +433,14 @@ mod tests {
         // Beside the square: it projects into no triangle.
         let (inserted, _) = square_over(Vec3::new(1.3, 0.5, 0.0));
         assert_eq!(inserted, 0);
+    }
+
+    #[test]
+    fn a_point_just_outside_a_boundary_edge_splits_its_triangle() {
+        // 0.05 below the edge 0–1 (a tenth of the triangle's height): the triangle (0, 1, 2)
+        // becomes (1, 2, 4) and (2, 0, 4), and the boundary runs 0 → 4 → 1.
+        let (inserted, tris) = square_over(Vec3::new(0.5, -0.05, 0.0));
+        assert_eq!(inserted, 1);
+        assert_eq!(tris, vec![[0, 2, 3], [0, 4, 2], [1, 2, 4]]);
     }
 }

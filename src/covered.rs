@@ -254,11 +254,7 @@ fn within_reach_of_plane(x: Vec3, t: [Vec3; 3]) -> Option<(Vec3, f32)> {
 fn fold_margin(b: &Builder, p: u32, cavity: &[u32]) -> f32 {
     let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
     let fan = fan_over(b, &old, p);
-    let normal = |t: &[u32; 3]| {
-        let q = t.map(|v| b.pos[v as usize]);
-        triangle_normal(q[0], q[1], q[2])
-    };
-    let normals: Vec<Vec3> = fan.iter().map(normal).collect();
+    let normals: Vec<Vec3> = fan.iter().map(|&t| normal_of(b, t)).collect();
     let mut worst = 1.0f32;
     for (i, t) in fan.iter().enumerate() {
         if let Some(across) = b.mesh.triangle_holding(t[1], t[0]) {
@@ -277,10 +273,6 @@ fn fold_margin(b: &Builder, p: u32, cavity: &[u32]) -> f32 {
 /// cavity's, and the boundary runs through `p` instead. So a point just outside a boundary
 /// edge, too near it for any move of the growth (rule 2), splits that edge's triangle in two.
 fn fan_over(b: &Builder, old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
-    let normal = |t: [u32; 3]| {
-        let q = t.map(|v| b.pos[v as usize]);
-        triangle_normal(q[0], q[1], q[2])
-    };
     rim_edges(old)
         .into_iter()
         .filter(|&(x, y)| {
@@ -288,7 +280,7 @@ fn fan_over(b: &Builder, old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
             let beyond = || {
                 old.iter()
                     .find(|t| has_half_edge(t, x, y))
-                    .is_some_and(|&t| normal([x, y, p]).dot(normal(t)) < 0.0)
+                    .is_some_and(|&t| normal_of(b, [x, y, p]).dot(normal_of(b, t)) < 0.0)
             };
             !(on_boundary && beyond())
         })
@@ -341,11 +333,14 @@ fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
 /// Whether the fan from `p` over the cavity has no degenerate triangle and folds no more than
 /// its limits let it (`fold_margin`), as the growth's fold checks would judge it.
 fn fan_folds_within(b: &Builder, p: u32, cavity: &[u32], fan: &[[u32; 3]]) -> bool {
-    let degenerate = fan.iter().any(|t| {
-        let q = t.map(|v| b.pos[v as usize]);
-        triangle_normal(q[0], q[1], q[2]) == Vec3::ZERO
-    });
+    let degenerate = fan.iter().any(|&t| normal_of(b, t) == Vec3::ZERO);
     !degenerate && fold_margin(b, p, cavity) >= 0.0
+}
+
+/// The unit normal of triangle `t` over the builder's points (zero when degenerate).
+fn normal_of(b: &Builder, t: [u32; 3]) -> Vec3 {
+    let q = t.map(|v| b.pos[v as usize]);
+    triangle_normal(q[0], q[1], q[2])
 }
 
 #[cfg(test)]

@@ -183,11 +183,15 @@ impl Rules {
     /// across, and the next point along either line is too near such an edge for rule 2; these
     /// are the moves that mesh the band between two lines from the long edges.
     fn flat_end(&self, u: Vec3, v: Vec3, c: Vec3) -> Option<bool> {
+        // The paper's rules make no stretched moves, hence no flat ones.
+        if !self.stretch_from.is_finite() {
+            return None;
+        }
         let at_u = c.distance_squared(u) <= c.distance_squared(v);
         let (near, far) = if at_u { (u, v) } else { (v, u) };
         let short = c - near;
         let len2 = short.length_squared();
-        if len2 <= 0.0 || !self.stretch_from.is_finite() {
+        if len2 <= 0.0 {
             return None;
         }
         let reach = far - near;

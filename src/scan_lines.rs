@@ -52,17 +52,16 @@ pub(crate) fn widen_line_rows(
     if k < 8 {
         return Ok(0);
     }
-    let lines: Vec<(u32, Vec3)> = workers.run(|| {
+    // Ascending (the scan keeps the order), so a point's axis is found by bisection.
+    let (points, axes): (Vec<u32>, Vec<Vec3>) = workers.run(|| {
         (0..pos.len() as u32)
             .into_par_iter()
             .filter_map(|i| line_axis(pos, i, nbrs.of(i)).map(|axis| (i, axis)))
-            .collect()
+            .unzip()
     });
-    if lines.is_empty() {
+    if points.is_empty() {
         return Ok(0);
     }
-    // Ascending (the scan above keeps the order), so a point's axis is found by bisection.
-    let points: Vec<u32> = lines.iter().map(|&(i, _)| i).collect();
     let store = |batch: &[u32], wide: &[u32]| {
         let m = wide.len() / batch.len();
         let rows: Vec<Vec<u32>> = workers.run(|| {
@@ -70,7 +69,7 @@ pub(crate) fn widen_line_rows(
                 .par_iter()
                 .zip(wide.par_chunks(m))
                 .map(|(&i, wide)| {
-                    let axis = points.binary_search(&i).map_or(Vec3::X, |at| lines[at].1);
+                    let axis = points.binary_search(&i).map_or(Vec3::X, |at| axes[at]);
                     mixed_row(pos, i, axis, wide, k)
                 })
                 .collect()
@@ -82,7 +81,7 @@ pub(crate) fn widen_line_rows(
         }
     };
     nearest_of(pos, grid, &points, WIDE_ROWS * k, workers, reporter, store)?;
-    Ok(lines.len())
+    Ok(points.len())
 }
 
 /// The main axis of point `i`'s row when the row lies along a line through the point: fewer
@@ -138,27 +137,24 @@ fn off_line_by(d: Vec3, dir: Vec3, sin: f32) -> bool {
 /// up to half of `k`, and the nearest along it for the rest, merged nearest first.
 fn mixed_row(pos: &[Vec3], i: u32, axis: Vec3, wide: &[u32], k: usize) -> Vec<u32> {
     let at = pos[i as usize];
-    let wide: Vec<u32> = wide.iter().copied().take_while(|&j| j != NONE).collect();
-    let is_off = |j: u32| off_line(pos[j as usize] - at, axis);
-    let off_count = wide.iter().filter(|&&j| is_off(j)).count().min(k / 2);
-    let along_count = k - off_count;
-    let (mut off_taken, mut along_taken) = (0, 0);
+    let marked: Vec<(u32, bool)> = wide
+        .iter()
+        .take_while(|&&j| j != NONE)
+        .map(|&j| (j, off_line(pos[j as usize] - at, axis)))
+        .collect();
+    let off_count = marked.iter().filter(|&&(_, off)| off).count().min(k / 2);
+    // How many more of each kind to take: along the line, then off it.
+    let mut left = [k - off_count, off_count];
     // `wide` is nearest first; taking each kind in that order keeps the merge so.
-    wide.into_iter()
-        .filter(|&j| {
-            let slot = if is_off(j) {
-                &mut off_taken
-            } else {
-                &mut along_taken
-            };
-            let limit = if is_off(j) { off_count } else { along_count };
-            if *slot < limit {
-                *slot += 1;
-                true
-            } else {
-                false
-            }
+    marked
+        .into_iter()
+        .filter(|&(_, off)| {
+            let left = &mut left[usize::from(off)];
+            let take = *left > 0;
+            *left -= usize::from(take);
+            take
         })
+        .map(|(j, _)| j)
         .collect()
 }
 

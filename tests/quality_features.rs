@@ -174,16 +174,17 @@ fn a_density_gradient_of_one_to_a_hundred_meshes_without_holes() {
 }
 
 /// A flat strip sampled in scan rows: `rows` rows `gap` apart of 300 points 0.1 apart (every
-/// other row shifted by half a step), jittered. The far ground of a terrestrial scan looks so:
-/// its rings lie farther apart than their points by a factor that grows with the range.
-fn scan_rows(rows: usize, gap: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
+/// other row shifted by half a step), each point jittered by a fifth of the step along its row,
+/// by `across` across it and 2 mm off the plane. The far ground of a terrestrial scan looks
+/// so: its rings lie farther apart than their points by a factor that grows with the range.
+fn scan_rows(rows: usize, gap: f32, across: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
     let mut out = Vec::new();
     for j in 0..rows {
         let shift = if j % 2 == 1 { 0.05 } else { 0.0 };
         for i in 0..300 {
             out.push([
                 i as f32 * 0.1 + shift + 0.02 * (rng.next_f32() - 0.5),
-                j as f32 * gap + 0.04 * (rng.next_f32() - 0.5),
+                j as f32 * gap + across * (rng.next_f32() - 0.5),
                 0.002 * (rng.next_f32() - 0.5),
             ]);
         }
@@ -191,11 +192,17 @@ fn scan_rows(rows: usize, gap: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
     out
 }
 
+/// Rows jittered across by 40% of their step: harsher than any range scanner's.
+const ROUGH_ACROSS: f32 = 0.04;
+/// Rows jittered across by 4% of their step: a range scanner's range noise, millimetres
+/// against a step of centimetres (the angle encoder's along-row jitter is the fifth above).
+const SCANNER_ACROSS: f32 = 0.004;
+
 #[test]
 fn scan_rows_eight_times_farther_apart_than_their_points_mesh_as_one_sheet() {
     // Each triangle between two rows stands on a 0.1 edge with its apex 0.8 away: beyond the
     // relaxed pass's former six edge lengths, which left 9 islands and 4% of the points.
-    let points = scan_rows(40, 0.8, &mut Rng(3));
+    let points = scan_rows(40, 0.8, ROUGH_ACROSS, &mut Rng(3));
     let mesh = lot::triangulate(&points, &Params::default()).unwrap();
     assert_clean(&points, &mesh);
     assert_eq!(mesh.summary.components, 1, "{:?}", mesh.summary);
@@ -207,30 +214,11 @@ fn scan_rows_eight_times_farther_apart_than_their_points_mesh_as_one_sheet() {
 fn scan_rows_ten_times_farther_apart_than_their_points_are_seeded_and_meshed() {
     // No seed exists in the paper's band (its third point within three lengths of the first
     // edge): without the stretched seeds not one triangle was made.
-    let points = scan_rows(40, 1.0, &mut Rng(3));
+    let points = scan_rows(40, 1.0, ROUGH_ACROSS, &mut Rng(3));
     let mesh = lot::triangulate(&points, &Params::default()).unwrap();
     assert_clean(&points, &mesh);
     assert_eq!(mesh.summary.components, 1, "{:?}", mesh.summary);
     assert!(used_share(&mesh) >= 0.98, "used {}", used_share(&mesh));
-}
-
-/// Rows as a range scanner leaves them on far ground or a probe along its passes: `rows` rows
-/// `gap` apart of 300 points 0.1 apart, each point jittered by a fifth of the step along its row
-/// (the angle encoder) but only 4% of it across (the range noise, millimetres against a step
-/// of centimetres), and 2 mm off the plane.
-fn range_scanner_rows(rows: usize, gap: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
-    let mut out = Vec::new();
-    for j in 0..rows {
-        let shift = if j % 2 == 1 { 0.05 } else { 0.0 };
-        for i in 0..300 {
-            out.push([
-                i as f32 * 0.1 + shift + 0.02 * (rng.next_f32() - 0.5),
-                j as f32 * gap + 0.004 * (rng.next_f32() - 0.5),
-                0.002 * (rng.next_f32() - 0.5),
-            ]);
-        }
-    }
-    out
 }
 
 #[test]
@@ -240,10 +228,10 @@ fn scan_rows_fifteen_and_thirty_times_farther_apart_than_their_points_mesh_as_on
     // triangle).
     // Such rows are rebuilt with the nearest points off their line (`scan_lines`), and the
     // long edges across are expanded to the next point along either row (`Rules::flat_end`).
-    // (Rows scattered across by 40% of their step, as `scan_rows` makes them, still leave 9% of
-    // their points unused at 15×: a scatter no range scanner has.)
+    // (Rows scattered across by `ROUGH_ACROSS` still leave 9% of their points unused at 15×:
+    // a scatter no range scanner has.)
     for gap in [1.5, 3.0] {
-        let points = range_scanner_rows(20, gap, &mut Rng(5));
+        let points = scan_rows(20, gap, SCANNER_ACROSS, &mut Rng(5));
         let mesh = lot::triangulate(&points, &Params::default()).unwrap();
         let report = assert_clean(&points, &mesh);
         assert_eq!(mesh.summary.components, 1, "gap {gap}: {:?}", mesh.summary);

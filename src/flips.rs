@@ -11,9 +11,13 @@
 //! made only where it leaves the surface in place: the new diagonal c–d passes within
 //! `FLIP_MAX_MOVE` × |ab| of the old one, neither new triangle turned against the old pair's
 //! normal (the quad is convex), the edge c–d new, and the new pair passing the growth's checks
-//! of topology, folds against its neighbours and intersections (exact, as everywhere). The
-//! covering guard is not asked: a point still unused here is never meshed, and the pair covers
-//! the same quad.
+//! of topology, folds and intersections (exact, as everywhere). The folds allowed are the
+//! growth's, or the sharpest the old pair already made (between its two triangles and with the
+//! four across its rim) where that is sharper: on a coarse sampling of a curved surface a sliver
+//! often sits where the triangles fold by more than 60°, and a flip that folds no sharper than
+//! what it replaces leaves the surface no rougher (Beethoven: slivers 3.0% → 2.6%, the raw
+//! bunny scans 2.9% → 2.6%). The covering guard is not asked: a point still unused here is never
+//! meshed, and the pair covers the same quad.
 //! Only triangles under `SLIVER_DEG` are looked at (the first sweep finds them in parallel, the
 //! next ones look around the quads the last one flipped), and a flip must raise the pair's
 //! smallest angle by `MIN_GAIN_DEG`: each flip raises the sorted list of the mesh's angles, so
@@ -128,6 +132,20 @@ fn moves_little(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> bool {
     six_volume <= FLIP_MAX_MOVE * ab.length() * ab.cross(cd).length()
 }
 
+/// The cosine of the sharpest fold of the pair `tris` (whose shared edge is flipped): between
+/// its two triangles, and between each and the triangle across its rim edges (`rim`, as the
+/// pair's half-edges, the first two in `tris[0]`, the last two in `tris[1]`).
+fn sharpest_fold_cos(m: &crate::mesh::Mesh, tris: [u32; 2], rim: [[u32; 2]; 4]) -> f32 {
+    let normals = tris.map(|t| m.normals[t as usize]);
+    let mut sharpest = normals[0].dot(normals[1]);
+    for (i, [x, y]) in rim.into_iter().enumerate() {
+        if let Some(across) = m.triangle_holding(y, x) {
+            sharpest = sharpest.min(normals[i / 2].dot(m.normals[across as usize]));
+        }
+    }
+    sharpest
+}
+
 /// Whether a live triangle has an angle under `sliver` (radians).
 fn is_sliver(tri: [u32; 3], pos: &[Vec3], sliver: f32) -> bool {
     if tri[0] == NONE {
@@ -172,6 +190,7 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
     if !moves_little(pos(a), pos(bb), pos(c), pos(d)) {
         return None;
     }
+    let sharpest = sharpest_fold_cos(&b.mesh, [t, other], [[c, a], [bb, c], [d, bb], [a, d]]);
     // Take the pair out, check the flipped pair in its place, and put back whichever wins.
     if !b.mesh.remove_triangle(t) {
         return None;
@@ -181,7 +200,7 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         return None;
     }
     let limits = PatchLimits {
-        cos_fold: b.rules.cos_max_normal,
+        cos_fold: b.rules.cos_max_normal.min(sharpest),
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
         guard_points: false,
@@ -243,6 +262,43 @@ mod tests {
         let (flipped, tris) = flip_rhombus(0.05);
         assert_eq!(flipped, 1);
         assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
+    }
+
+    /// The sliver pair of `flip_rhombus` (flat) with a third triangle across its rim edge c–a,
+    /// folded down by `fold_deg`: whether the pair flipped, and the triangles after.
+    fn flip_beside_fold(fold_deg: f32) -> (usize, Vec<[u32; 3]>) {
+        let (a, c) = (Vec3::new(-1.0, 0.0, 0.0), Vec3::new(0.0, 0.15, 0.0));
+        // Away from the pair in its plane, then turned down about c–a.
+        let out = Vec3::new(-0.15, 1.0, 0.0).normalize();
+        let fold = fold_deg.to_radians();
+        let e = (a + c) * 0.5 + 0.5 * (fold.cos() * out - fold.sin() * Vec3::Z);
+        let pos = [
+            a,
+            Vec3::new(1.0, 0.0, 0.0),
+            c,
+            Vec3::new(0.0, -0.15, 0.0),
+            e,
+        ];
+        let cloud = TinyCloud::new(&pos);
+        let mut b = cloud.builder();
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        b.insert_grown(&[[0, 1, 2], [1, 0, 3], [0, 2, 4]], &mut rep, 0.0)
+            .unwrap();
+        let workers = Workers::new(1).unwrap();
+        let flipped = improve_angles(&mut b, &workers, &mut rep).unwrap();
+        (flipped, canonical_triangles(&b.mesh))
+    }
+
+    #[test]
+    fn a_sliver_pair_beside_a_sharp_fold_flips_when_the_flip_folds_no_sharper() {
+        // The flipped triangle (a, d, c) keeps rim edge c–a and its 70° fold, past the
+        // growth's 60°: the pair already folds that much there.
+        for fold in [30.0, 70.0] {
+            let (flipped, tris) = flip_beside_fold(fold);
+            assert_eq!(flipped, 1, "fold {fold}°");
+            assert_eq!(tris, vec![[0, 2, 4], [0, 3, 2], [1, 2, 3]], "fold {fold}°");
+        }
     }
 
     #[test]

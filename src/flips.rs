@@ -11,12 +11,14 @@
 //! made only where it leaves the surface in place: the new diagonal c–d passes within
 //! `FLIP_MAX_MOVE` × |ab| of the old one, neither new triangle turned against the old pair's
 //! normal (the quad is convex), the edge c–d new, and the new pair passing the growth's checks
-//! of topology, folds and intersections (exact, as everywhere). The folds allowed are the
-//! growth's, or the sharpest the old pair already made (between its two triangles and with the
-//! four across its rim) where that is sharper: on a coarse sampling of a curved surface a sliver
-//! often sits where the triangles fold by more than 60°, and a flip that folds no sharper than
-//! what it replaces leaves the surface no rougher (Beethoven: slivers 3.0% → 2.6%, the raw
-//! bunny scans 2.9% → 2.6%). The covering guard is not asked: a point still unused here is never
+//! of topology, folds and intersections (exact, as everywhere). The folds allowed are the crease
+//! pass's (135°), or the sharpest the old pair already made (between its two triangles and with
+//! the four across its rim) where that is sharper: the surface moving by so little, the folds
+//! of a sliver and of its flip are the orientations of needle-thin triangles rather than bends
+//! of the surface. On a coarse or noisy sampling most slivers sit where the triangles fold by
+//! more than the growth's 60°, and at 60° most of their flips were refused (Beethoven: slivers
+//! 3.0% → 2.3%, the raw//! bunny scans 2.9% → 2.2%, with the same Hausdorff distance and normals as close to the
+//! truth's). The covering guard is not asked: a point still unused here is never
 //! meshed, and the pair covers the same quad.
 //! Only triangles under `SLIVER_DEG` are looked at (the first sweep finds them in parallel, the
 //! next ones look around the quads the last one flipped), and a flip must raise the pair's
@@ -33,6 +35,7 @@ use crate::geometry::{angle_at, min_max_angle, smallest_angle, triangle_normal};
 use crate::mesh::NONE;
 use crate::pipeline::Workers;
 use crate::progress::{Reporter, Stage};
+use crate::rules::CREASE_FOLD_DEG;
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -200,7 +203,7 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         return None;
     }
     let limits = PatchLimits {
-        cos_fold: b.rules.cos_max_normal.min(sharpest),
+        cos_fold: CREASE_FOLD_DEG.to_radians().cos().min(sharpest),
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
         guard_points: false,
@@ -264,22 +267,21 @@ mod tests {
         assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
     }
 
-    /// The sliver pair of `flip_rhombus` (flat) with a third triangle across its rim edge c–a,
-    /// folded down by `fold_deg`: whether the pair flipped, and the triangles after.
-    fn flip_beside_fold(fold_deg: f32) -> (usize, Vec<[u32; 3]>) {
-        let (a, c) = (Vec3::new(-1.0, 0.0, 0.0), Vec3::new(0.0, 0.15, 0.0));
-        // Away from the pair in its plane, then turned down about c–a.
-        let out = Vec3::new(-0.15, 1.0, 0.0).normalize();
+    /// A sliver pair (a, b, c) and (b, a, d), c and d `lift` over the long diagonal a–b, with
+    /// a third triangle across its rim edge c–a folded down from (a, b, c) by `fold_deg`
+    /// (negative: up): whether the pair flipped, and the triangles after.
+    fn flip_beside_fold(lift: f32, fold_deg: f32) -> (usize, Vec<[u32; 3]>) {
+        let (a, b) = (Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0));
+        let (c, d) = (Vec3::new(0.0, 0.12, lift), Vec3::new(0.0, -0.12, lift));
+        let normal = triangle_normal(a, b, c);
+        // Away from the pair in the plane of (a, b, c), then turned about c–a.
+        let mut out = (c - a).cross(normal).normalize();
+        if out.dot(b - a) > 0.0 {
+            out = -out;
+        }
         let fold = fold_deg.to_radians();
-        let e = (a + c) * 0.5 + 0.5 * (fold.cos() * out - fold.sin() * Vec3::Z);
-        let pos = [
-            a,
-            Vec3::new(1.0, 0.0, 0.0),
-            c,
-            Vec3::new(0.0, -0.15, 0.0),
-            e,
-        ];
-        let cloud = TinyCloud::new(&pos);
+        let e = (a + c) * 0.5 + 0.5 * (fold.cos() * out - fold.sin() * normal);
+        let cloud = TinyCloud::new(&[a, b, c, d, e]);
         let mut b = cloud.builder();
         let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
         let mut rep = Reporter::new(&mut cb);
@@ -291,14 +293,24 @@ mod tests {
     }
 
     #[test]
-    fn a_sliver_pair_beside_a_sharp_fold_flips_when_the_flip_folds_no_sharper() {
-        // The flipped triangle (a, d, c) keeps rim edge c–a and its 70° fold, past the
-        // growth's 60°: the pair already folds that much there.
+    fn a_sliver_pair_flips_against_folds_up_to_the_crease_passs() {
+        let flipped = vec![[0, 2, 4], [0, 3, 2], [1, 2, 3]];
+        // Flat: the flipped triangle (a, d, c) keeps rim edge c–a and its fold, 70° past the
+        // growth's 60° too.
         for fold in [30.0, 70.0] {
-            let (flipped, tris) = flip_beside_fold(fold);
-            assert_eq!(flipped, 1, "fold {fold}°");
-            assert_eq!(tris, vec![[0, 2, 4], [0, 3, 2], [1, 2, 3]], "fold {fold}°");
+            assert_eq!(
+                flip_beside_fold(0.0, fold),
+                (1, flipped.clone()),
+                "fold {fold}°"
+            );
         }
+        // c and d lifted a twentieth of a–b: the pair folds by 80° between its triangles; the
+        // flip lies flatter (11°) but folds by 100° against the third triangle (60° before).
+        assert_eq!(flip_beside_fold(0.1, -60.0), (1, flipped));
+        // By 140° against it: past the crease pass's 135° and the pair's own 100°.
+        let (none, kept) = flip_beside_fold(0.1, -100.0);
+        assert_eq!(none, 0);
+        assert_eq!(kept, vec![[0, 1, 2], [0, 2, 4], [0, 3, 1]]);
     }
 
     #[test]

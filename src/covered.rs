@@ -15,7 +15,7 @@
 //! just over one triangle: one triangle → three; over an edge: two → four; over a bevel: the
 //! bevel → the corner). The fan passes the growth's checks but the free sectors (topology,
 //! folds, exact intersections; see `fan_limits`); it may fold as far as the crease pass lets
-//! the growth when none of its triangles is a sliver, else as far as the paper's rule 1 does. The cavity
+//! the growth, whatever its triangles' shape. The cavity
 //! must be a disk that frees no vertex, and only points whose neighbour list holds every
 //! corner of it are taken, so no edge joins two layers the layer split separated.
 //!
@@ -40,9 +40,10 @@
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
-use crate::geometry::{smallest_angle, triangle_normal};
+use crate::geometry::triangle_normal;
 use crate::mesh::has_half_edge;
 use crate::progress::{Reporter, Stage};
+use crate::rules::CREASE_FOLD_DEG;
 use glam::Vec3;
 
 /// A point whose projection has a barycentric coordinate under this share lies next to the
@@ -58,13 +59,6 @@ const INSIDE_SLACK: f32 = 0.05;
 const NEAR_SLACK: f32 = 0.2;
 /// Most triangles a cavity may have (a bevel over a corner has a handful).
 const MAX_CAVITY: usize = 8;
-/// The smallest angle (degrees) of a fan that may fold as far as the crease pass: the sliver
-/// threshold of the angle figures, as for the hole stage's last fills. A point that a noisy or
-/// overlapping scan puts a fraction of a spacing off the mesh stands steeply over it, and its
-/// fan folds 60–135° against the triangles around; asking the crease pass's 25° of it kept
-/// half of the raw bunny scans' unused points out (6907 → 3513 at 10°, Beethoven 21 → 10,
-/// fewer slivers on both). A fan with a sliver keeps the paper's fold.
-const FAN_CREASE_MIN_ANGLE_DEG: f32 = 10.0;
 
 /// A triangle a free point stands over, and the point's barycentric coordinates in it.
 struct Over {
@@ -265,7 +259,7 @@ fn fold_margin(b: &Builder, p: u32, cavity: &[u32]) -> f32 {
             worst = worst.min(normals[i].dot(normals[j]));
         }
     }
-    worst - fan_limits(b, &fan).cos_fold
+    worst - fan_limits(b).cos_fold
 }
 
 /// The fan from `p` to the rim of the triangles `old`, but over a rim edge on the mesh's
@@ -288,17 +282,27 @@ fn fan_over(b: &Builder, old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
         .collect()
 }
 
-/// The checks a fan passes: the paper's fold, or the crease pass's when it has no sliver;
-/// no point guard (the fan covers what the cavity did); every new edge joins `p` to a
-/// neighbour of it (see `cavity`), within its reach. No free-sector test at the rim: the
+/// The checks a fan passes: the crease pass's fold, whatever the fan's triangles' shape; no
+/// point guard (the fan covers what the cavity did); every new edge joins `p` to a neighbour
+/// of it (see `cavity`), within its reach. A point that a noisy or overlapping scan puts a
+/// fraction of a spacing off the mesh stands steeply over it, and its fan folds 60–135°
+/// against the triangles around, often with a sliver where the point stands near a rim
+/// vertex. The paper's 60° kept half of the raw bunny scans' unused points out (6907 → 3513
+/// when fans without a sliver could fold as far as the crease pass); slivers kept to 60° still
+/// left 2499 out, 1803 without that (99.31% → 99.50% used; slivers 2.20% → 2.34%, which the
+/// flips after this step work on; Hausdorff 0.98% either way; a noisy double-layer sphere
+/// 99.39% → 99.63% used). No free-sector test at the rim: the
 /// sectors are measured around the rim vertices' mean normals, which a bevel under a knife
 /// edge tilts so far that a fan lying flat on the two faces falls outside them (a 60° prism
 /// edge kept ~40 of its points out); the fan covers the cavity's own footprint, whose rim it
 /// keeps, and its folds against the triangles across the rim and exact intersections are
 /// still checked.
-fn fan_limits(b: &Builder, fan: &[[u32; 3]]) -> PatchLimits {
+fn fan_limits(b: &Builder) -> PatchLimits {
     PatchLimits {
-        cos_fold: b.rules.cos_max_normal,
+        cos_fold: b
+            .rules
+            .cos_max_normal
+            .min(CREASE_FOLD_DEG.to_radians().cos()),
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
         guard_points: false,
@@ -308,7 +312,6 @@ fn fan_limits(b: &Builder, fan: &[[u32; 3]]) -> PatchLimits {
         edge_reach: f32::INFINITY,
         corners_in_sectors: false,
     }
-    .crease_folds_if_at_least(smallest_angle(fan, b.pos), FAN_CREASE_MIN_ANGLE_DEG)
 }
 
 /// The half-edges of `tris` whose twin is not among them: the rim of the cavity, each in the
@@ -327,7 +330,7 @@ fn rim_edges(tris: &[[u32; 3]]) -> Vec<(u32, u32)> {
 fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
     let old: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
     let fan = fan_over(b, &old, p);
-    fan_folds_within(b, p, cavity, &fan) && b.replace_if_clear(cavity, &fan, fan_limits(b, &fan))
+    fan_folds_within(b, p, cavity, &fan) && b.replace_if_clear(cavity, &fan, fan_limits(b))
 }
 
 /// Whether the fan from `p` over the cavity has no degenerate triangle and folds no more than
@@ -418,6 +421,16 @@ mod tests {
                 assert!(mesh.is_interior(5));
             },
         );
+    }
+
+    #[test]
+    fn a_point_off_the_mesh_by_a_corner_goes_in_with_a_sliver_folded_steeply() {
+        // As a noisy scan puts one: by corner 0, a tenth of the edge up. Its fan over the whole
+        // square holds a 6° sliver, (0, 1, 4), standing 79° to the square: it folds past the
+        // paper's 60°, within the crease pass's 135°.
+        let (inserted, tris) = square_over(Vec3::new(0.05, 0.02, 0.1));
+        assert_eq!(inserted, 1);
+        assert_eq!(tris, vec![[0, 1, 4], [0, 4, 3], [1, 2, 4], [2, 3, 4]]);
     }
 
     #[test]

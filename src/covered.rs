@@ -43,7 +43,6 @@ use crate::front::{Builder, PatchLimits};
 use crate::geometry::triangle_normal;
 use crate::mesh::has_half_edge;
 use crate::progress::{Reporter, Stage};
-use crate::rules::CREASE_FOLD_DEG;
 use glam::Vec3;
 
 /// A point whose projection has a barycentric coordinate under this share lies next to the
@@ -299,10 +298,7 @@ fn fan_over(b: &Builder, old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
 /// still checked.
 fn fan_limits(b: &Builder) -> PatchLimits {
     PatchLimits {
-        cos_fold: b
-            .rules
-            .cos_max_normal
-            .min(CREASE_FOLD_DEG.to_radians().cos()),
+        cos_fold: b.rules.cos_max_normal,
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
         guard_points: false,
@@ -312,6 +308,7 @@ fn fan_limits(b: &Builder) -> PatchLimits {
         edge_reach: f32::INFINITY,
         corners_in_sectors: false,
     }
+    .crease_folds()
 }
 
 /// The half-edges of `tris` whose twin is not among them: the rim of the cavity, each in the

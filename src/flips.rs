@@ -17,9 +17,9 @@
 //! of a sliver and of its flip are the orientations of needle-thin triangles rather than bends
 //! of the surface. On a coarse or noisy sampling most slivers sit where the triangles fold by
 //! more than the growth's 60°, and at 60° most of their flips were refused (Beethoven: slivers
-//! 3.0% → 2.3%, the raw//! bunny scans 2.9% → 2.2%, with the same Hausdorff distance and normals as close to the
-//! truth's). The covering guard is not asked: a point still unused here is never
-//! meshed, and the pair covers the same quad.
+//! 3.0% → 2.3%, the raw bunny scans 2.9% → 2.2%, with the same Hausdorff distance and normals
+//! as close to the truth's). The covering guard is not asked: a point still unused here is
+//! never meshed, and the pair covers the same quad.
 //! Only triangles under `SLIVER_DEG` are looked at (the first sweep finds them in parallel, the
 //! next ones look around the quads the last one flipped), and a flip must raise the pair's
 //! smallest angle by `MIN_GAIN_DEG`: each flip raises the sorted list of the mesh's angles, so
@@ -35,7 +35,6 @@ use crate::geometry::{angle_at, min_max_angle, smallest_angle, triangle_normal};
 use crate::mesh::NONE;
 use crate::pipeline::Workers;
 use crate::progress::{Reporter, Stage};
-use crate::rules::CREASE_FOLD_DEG;
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -202,8 +201,9 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         b.restore_triangle(t1);
         return None;
     }
+    // The crease pass's folds, or the old pair's where sharper (see the module).
     let limits = PatchLimits {
-        cos_fold: CREASE_FOLD_DEG.to_radians().cos().min(sharpest),
+        cos_fold: sharpest,
         max_secondary_angle: std::f32::consts::PI,
         guard_front_points: false,
         guard_points: false,
@@ -212,7 +212,8 @@ fn try_flip(b: &mut Builder, t: u32, from: u32, to: u32) -> Option<[u32; 4]> {
         keep_layers_apart: true,
         edge_reach: FLIP_EDGE_REACH,
         corners_in_sectors: true,
-    };
+    }
+    .crease_folds();
     if b.patch_is_valid(&new, limits) {
         b.mesh.apply_patch(&new, b.pos);
         Some([a, bb, c, d])
@@ -238,13 +239,18 @@ mod tests {
             Vec3::new(0.0, 0.15, lift),
             Vec3::new(0.0, -0.15, lift),
         ];
-        let cloud = TinyCloud::new(&pos);
+        // (a, b, c) and (b, a, d): angles of 8.5° at a and b.
+        flip_mesh(&pos, &[[0, 1, 2], [1, 0, 3]])
+    }
+
+    /// The mesh `tris` over `pos` (each point a neighbour of all the others) after the flips:
+    /// how many were made, and the triangles.
+    fn flip_mesh(pos: &[Vec3], tris: &[[u32; 3]]) -> (usize, Vec<[u32; 3]>) {
+        let cloud = TinyCloud::new(pos);
         let mut b = cloud.builder();
         let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
         let mut rep = Reporter::new(&mut cb);
-        // (a, b, c) and (b, a, d): angles of 8.5° at a and b.
-        b.insert_grown(&[[0, 1, 2], [1, 0, 3]], &mut rep, 0.0)
-            .unwrap();
+        b.insert_grown(tris, &mut rep, 0.0).unwrap();
         let workers = Workers::new(1).unwrap();
         let flipped = improve_angles(&mut b, &workers, &mut rep).unwrap();
         (flipped, canonical_triangles(&b.mesh))
@@ -281,19 +287,11 @@ mod tests {
         }
         let fold = fold_deg.to_radians();
         let e = (a + c) * 0.5 + 0.5 * (fold.cos() * out - fold.sin() * normal);
-        let cloud = TinyCloud::new(&[a, b, c, d, e]);
-        let mut b = cloud.builder();
-        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
-        let mut rep = Reporter::new(&mut cb);
-        b.insert_grown(&[[0, 1, 2], [1, 0, 3], [0, 2, 4]], &mut rep, 0.0)
-            .unwrap();
-        let workers = Workers::new(1).unwrap();
-        let flipped = improve_angles(&mut b, &workers, &mut rep).unwrap();
-        (flipped, canonical_triangles(&b.mesh))
+        flip_mesh(&[a, b, c, d, e], &[[0, 1, 2], [1, 0, 3], [0, 2, 4]])
     }
 
     #[test]
-    fn a_sliver_pair_flips_against_folds_up_to_the_crease_passs() {
+    fn a_sliver_pair_flips_against_folds_up_to_the_crease_pass() {
         let flipped = vec![[0, 2, 4], [0, 3, 2], [1, 2, 3]];
         // Flat: the flipped triangle (a, d, c) keeps rim edge c–a and its fold, 70° past the
         // growth's 60° too.

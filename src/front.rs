@@ -101,14 +101,20 @@ impl PatchLimits {
         min_angle_deg: f32,
     ) -> PatchLimits {
         if smallest_angle >= min_angle_deg.to_radians() {
-            PatchLimits {
-                cos_fold: self
-                    .cos_fold
-                    .min(crate::rules::CREASE_FOLD_DEG.to_radians().cos()),
-                ..self
-            }
+            self.crease_folds()
         } else {
             self
+        }
+    }
+
+    /// These limits, folding as far as the crease pass lets the growth (or as far as they
+    /// already do, if farther).
+    pub(crate) fn crease_folds(self) -> PatchLimits {
+        PatchLimits {
+            cos_fold: self
+                .cos_fold
+                .min(crate::rules::CREASE_FOLD_DEG.to_radians().cos()),
+            ..self
         }
     }
 }

@@ -259,10 +259,11 @@ pub(crate) fn orient_consistently(
     tick: &mut dyn FnMut() -> Result<(), Error>,
 ) -> Result<(), Error> {
     let n = pos.len();
-    let mut sets = Parity::new(n);
+    // The patches: plain sets, whose roots are their smallest members as the groups' are.
+    let mut sets = crate::unionfind::UnionFind::new(n);
     for t in tris.iter() {
-        sets.union(t[0], t[1], false);
-        sets.union(t[1], t[2], false);
+        sets.union(t[0], t[1]);
+        sets.union(t[1], t[2]);
     }
     tick()?;
     let mut normal = vec![Vec3::ZERO; n];
@@ -275,7 +276,7 @@ pub(crate) fn orient_consistently(
             meshed[v as usize] = true;
         }
     }
-    let patch: Vec<u32> = (0..n as u32).map(|v| sets.find(v).0).collect();
+    let patch: Vec<u32> = (0..n as u32).map(|v| sets.find(v)).collect();
     let mut size = vec![0u32; n];
     for v in 0..n {
         if meshed[v] {
@@ -344,11 +345,17 @@ pub(crate) fn orient_consistently(
             *e = (v, size[v as usize]);
         }
     }
+    // Each patch is turned or not as a whole: decided once, at its root, not per triangle.
+    let mut turned = vec![false; n];
+    for v in 0..n as u32 {
+        if meshed[v as usize] && patch[v as usize] == v {
+            let (root, parity) = groups.find(v);
+            let (_, reference_parity) = groups.find(reference[&root].0);
+            turned[v as usize] = parity != reference_parity;
+        }
+    }
     for t in tris.iter_mut() {
-        let p = patch[t[0] as usize];
-        let (root, parity) = groups.find(p);
-        let (_, reference_parity) = groups.find(reference[&root].0);
-        if parity != reference_parity {
+        if turned[patch[t[0] as usize] as usize] {
             t.swap(1, 2);
         }
     }
@@ -369,22 +376,24 @@ impl Parity {
         }
     }
 
-    /// The root of `x` and the parity of `x` relative to it.
+    /// The root of `x` and the parity of `x` relative to it; the path is pointed at the root
+    /// in a second walk, with no list of it kept.
     fn find(&mut self, x: u32) -> (u32, bool) {
-        let mut path = Vec::new();
-        let mut r = x;
-        while self.parent[r as usize] != r {
-            path.push(r);
-            r = self.parent[r as usize];
+        let (mut root, mut parity) = (x, false);
+        while self.parent[root as usize] != root {
+            parity ^= self.flip[root as usize];
+            root = self.parent[root as usize];
         }
-        // Compress, from the node nearest the root down, accumulating parity.
-        let mut acc = false;
-        for &y in path.iter().rev() {
-            acc ^= self.flip[y as usize];
-            self.flip[y as usize] = acc;
-            self.parent[y as usize] = r;
+        // Each node on the path takes the parity left between it and the root.
+        let (mut y, mut left) = (x, parity);
+        while self.parent[y as usize] != y {
+            let (up, own) = (self.parent[y as usize], self.flip[y as usize]);
+            self.parent[y as usize] = root;
+            self.flip[y as usize] = left;
+            left ^= own;
+            y = up;
         }
-        (r, if x == r { false } else { self.flip[x as usize] })
+        (root, parity)
     }
 
     /// Joins the sets of `a` and `b` so that their parities differ by `odd`; a pair already in

@@ -8,6 +8,9 @@
 //! exceeds `MAX_HOLE_ANGLE_DEG` are refused, which is also what keeps true boundaries open: the
 //! loop around a real opening is long and nearly straight at every vertex, so it has no
 //! acceptable ear, while a gap in the sampling is small and has.
+//!
+//! One kind of loop is closed though its fill breaks those bounds: the flat end of a thin part
+//! that has no point inside its rim (`ends_a_part`), capped whole.
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
@@ -230,6 +233,108 @@ fn fill(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
         || triangulate_loop(b, lp, covering)
         || (lp.len() <= MAX_ENCLOSING_LOOP_EDGES && fill_around_points(b, lp, &free, covering))
         || close_loop(b, lp.to_vec(), false, covering)
+        || cap_an_end(b, lp, covering)
+}
+
+/// The flattest a loop may be for `ends_a_part`: its vertices within this share of its mean
+/// radius of its plane.
+const MAX_CAP_ROUGHNESS: f32 = 0.1;
+/// The widest loop capped, in its mean edge lengths of mean radius: a hoof's sole in the
+/// horse's vertex set is 1.7–2.2 (its rim is every point it has); the rim of a half sphere
+/// sampled as coarsely as `cgal_half_325` is 4.8.
+const MAX_CAP_RADIUS_EDGES: f32 = 3.0;
+/// How far a neighbour of the loop may lie beyond its plane, away from the part it ends, in
+/// mean edge lengths (the horse's soles: 0.06–0.08; the bunny's true base holes, in a base that
+/// bends on past them: 0.33–1.34).
+const MAX_CAP_BEYOND_EDGES: f32 = 0.15;
+/// The triangles along the loop must stand off its plane, on average, by at least this angle
+/// (as the cosine of the angle between normal and axis): a hole in a flat face has them in it.
+const MAX_CAP_WALL_COS: f32 = 0.8;
+
+/// Whether loop `lp` is the flat open end of a part: its vertices in a plane, the triangles
+/// along it standing off that plane, and no point around it beyond the plane. Such an end,
+/// where the sampling has no point inside (a hoof's sole in a model's vertex set, a rod's
+/// end), cannot be filled under the diagonal and reach bounds that keep real openings open,
+/// nor within the hole folds (its fill folds ~60–90° against the wall).
+fn ends_a_part(b: &Builder, lp: &[u32]) -> bool {
+    let p: Vec<Vec3> = lp.iter().map(|&v| b.pos[v as usize]).collect();
+    let n = p.len();
+    let axis = crate::loop_triangulation::newell_normal(&p);
+    if n < 4 || axis == Vec3::ZERO {
+        return false;
+    }
+    let centre = p.iter().copied().sum::<Vec3>() / n as f32;
+    let mean_edge = (0..n).map(|i| p[i].distance(p[(i + 1) % n])).sum::<f32>() / n as f32;
+    let radius = p.iter().map(|q| q.distance(centre)).sum::<f32>() / n as f32;
+    let height = |q: Vec3| (q - centre).dot(axis);
+    if radius > MAX_CAP_RADIUS_EDGES * mean_edge
+        || p.iter()
+            .any(|&q| height(q).abs() > MAX_CAP_ROUGHNESS * radius)
+    {
+        return false;
+    }
+    // The side the part lies on: that of the triangles along the loop.
+    let mut wall_cos = 0.0;
+    let mut side = 0.0;
+    for &v in lp {
+        let t = b.mesh.front_tri[v as usize];
+        if t == NONE {
+            return false;
+        }
+        wall_cos += b.mesh.normals[t as usize].dot(axis).abs();
+        let corners = b.mesh.tris[t as usize].map(|w| b.pos[w as usize]);
+        side += height((corners[0] + corners[1] + corners[2]) / 3.0);
+    }
+    if wall_cos / n as f32 > MAX_CAP_WALL_COS || side == 0.0 {
+        return false;
+    }
+    let up = side.signum();
+    lp.iter()
+        .flat_map(|&v| b.nbrs.of(v).iter().copied())
+        .filter(|&w| w != NONE && b.alive[w as usize])
+        .all(|w| up * height(b.pos[w as usize]) >= -MAX_CAP_BEYOND_EDGES * mean_edge)
+}
+
+/// Caps a part's flat open end (see `ends_a_part`) with its best triangulation, as long as its
+/// edges may be and folding against the wall as far as the crease pass.
+fn cap_an_end(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
+    if !ends_a_part(b, lp) {
+        return false;
+    }
+    let p: Vec<Vec3> = lp.iter().map(|&v| b.pos[v as usize]).collect();
+    let n = lp.len();
+    let across: Vec<Option<Vec3>> = (0..n)
+        .map(|i| {
+            let (u, v) = (lp[i], lp[(i + 1) % n]);
+            (b.mesh.next[u as usize] == v)
+                .then(|| b.mesh.normals[b.mesh.front_tri[u as usize] as usize])
+        })
+        .collect();
+    let bounds = FillBounds {
+        across: &across,
+        cos_fold: CREASE_FOLD_DEG.to_radians().cos(),
+        min_angle: 0.0,
+    };
+    let mut scratch = std::mem::take(&mut b.fill_scratch);
+    let found = best_triangulation_with(
+        &p,
+        &bounds,
+        |i, j| !b.mesh.edge_exists(lp[i], lp[j]),
+        &mut scratch,
+    );
+    b.fill_scratch = scratch;
+    let Some(fill) = found else {
+        return false;
+    };
+    let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
+    let limits = PatchLimits {
+        edge_reach: f32::INFINITY,
+        ..hole_limits(covering, lp).crease_folds()
+    };
+    b.patch_is_valid(&patch, limits) && {
+        b.add_patch(&patch);
+        true
+    }
 }
 
 /// The points near a loop that may still be meshed: the alive neighbours of its vertices not

@@ -102,11 +102,12 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// hold a sliver, the horse to 8 unused, igea 1M to 14, the bunny to 0; the last hole sweeps
 /// judging fills by the stacking guard rather than the free sectors igea 1M to 5 loops; the
 /// quadrilateral holes let their diagonals reach past the fillers' bound, igea 1M to 1; the
-/// relaxed pass's stretched moves along rows, igea 1M to 0 loops): more is a regression.
+/// relaxed pass's stretched moves along rows, igea 1M to 0 loops; the flat ends of parts capped,
+/// the horse's three hoof soles, to 5 loops): more is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
-        ("horse_48485", 8, 8),
+        ("horse_48485", 5, 8),
         ("igea_134345", 1, 0),
         ("igea_1M_sampled", 0, 14),
         // The truth's own five, the holes in its base (one point more unused since the growth

@@ -271,6 +271,40 @@ fn a_cylinder_probed_in_rings_nineteen_steps_apart_comes_out_as_one_tube() {
     assert!(used_share(&mesh) >= 0.995, "used {}", used_share(&mesh));
 }
 
+/// The side of a tube `round` points round and `rings` rings long, spacing 1, each point
+/// jittered by a tenth of a step: a rod whose ends have no point inside their rims, as in the
+/// vertex set of a closed model whose flat caps are single polygons (a hoof's sole).
+fn tube_side(round: usize, rings: usize, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let radius = round as f32 / std::f32::consts::TAU;
+    let mut points = Vec::new();
+    for ring in 0..rings {
+        for i in 0..round {
+            let shift = if ring % 2 == 0 { 0.0 } else { 0.5 };
+            let a = (i as f32 + shift + 0.1 * (rng.next_f32() - 0.5)) / radius;
+            let z = ring as f32 * 0.87 + 0.1 * (rng.next_f32() - 0.5);
+            points.push([radius * a.cos(), radius * a.sin(), z]);
+        }
+    }
+    points
+}
+
+#[test]
+fn a_thin_rods_flat_ends_are_capped_a_wider_tubes_are_not() {
+    let mut rng = Rng(21);
+    // Twelve points round (its ends ~2 edges in radius): both ends are capped.
+    let rod = tube_side(12, 30, &mut rng);
+    let mesh = lot::triangulate(&rod, &Params::default()).unwrap();
+    let report = assert_clean(&rod, &mesh);
+    assert_eq!(mesh.summary.boundary_loops, 0, "{:?}", mesh.summary);
+    assert_eq!(genus(&report), 0);
+    // Twenty-two round (~3.5 edges in radius): an opening as wide is left as it is.
+    let tube = tube_side(22, 30, &mut rng);
+    let mesh = lot::triangulate(&tube, &Params::default()).unwrap();
+    let report = assert_clean(&tube, &mesh);
+    assert_eq!(mesh.summary.boundary_loops, 2, "{:?}", mesh.summary);
+    assert_eq!(genus(&report), 0);
+}
+
 /// The lattice points (spacing `h`) on the surface of a union of boxes: in one of them, and
 /// not inside the union (some corner of the cell of half-spacing around the point is out).
 fn gridded_boxes(boxes: &[([f32; 3], [f32; 3])], h: f32) -> Vec<[f32; 3]> {

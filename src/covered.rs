@@ -75,23 +75,29 @@ pub(crate) fn insert_covered_points(b: &mut Builder, rep: &mut Reporter) -> Resu
         if !b.alive[p as usize] || b.mesh.in_mesh(p) {
             continue;
         }
-        let mut over = standing_over(b, p, INSIDE_SLACK);
-        if over.is_empty() {
-            over = standing_over(b, p, NEAR_SLACK);
-            over.truncate(1);
-        }
-        if over.is_empty() {
-            continue;
-        }
-        let Some(mut cavity) = cavity(b, p, &over) else {
-            continue;
-        };
-        widen_across_folds(b, p, &mut cavity);
-        if fill_cavity_from(b, p, &cavity) {
+        if insert_covered_point(b, p) {
             inserted += 1;
         }
     }
     Ok(inserted)
+}
+
+/// Puts free point `p` into the mesh if it stands over it (see the module); returns whether
+/// it did.
+pub(crate) fn insert_covered_point(b: &mut Builder, p: u32) -> bool {
+    let mut over = standing_over(b, p, INSIDE_SLACK);
+    if over.is_empty() {
+        over = standing_over(b, p, NEAR_SLACK);
+        over.truncate(1);
+    }
+    if over.is_empty() {
+        return false;
+    }
+    let Some(mut cavity) = cavity(b, p, &over) else {
+        return false;
+    };
+    widen_across_folds(b, p, &mut cavity);
+    fill_cavity_from(b, p, &cavity)
 }
 
 /// The triangles free point `p` stands over, nearest plane first, among those whose corners

@@ -11,6 +11,13 @@
 //!
 //! One kind of loop is closed though its fill breaks those bounds: the flat end of a thin part
 //! that has no point inside its rim (`ends_a_part`), capped whole.
+//!
+//! A loop held open by a fold next to it (a stray sample the front wrapped around, so that
+//! triangles along the loop face against the surface and no fill can lie flat against them)
+//! is closed by taking the fold out with it (`unfold_and_fill`): the folded triangles, found
+//! against the mean normal of a few rings around the loop, go in one step with the loop's own,
+//! the wider loop is filled around the points they freed, and a freed point the fill leaves
+//! out lies under the surface there and goes in as a covered point does (`covered`).
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
@@ -215,6 +222,7 @@ fn close_holes(
         b.last_blocker = NONE;
         if fill(b, &lp, covering)
             || widen_and_fill(b, &lp, max_edges, covering)
+            || unfold_and_fill(b, &lp, max_edges, covering)
             || repair_and_fill(b, &lp, max_edges, covering, rep)?
         {
             closed += 1;
@@ -541,6 +549,259 @@ fn widenable_edges(b: &Builder, lp: &[u32]) -> Vec<usize> {
         .collect();
     gaps.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     gaps.into_iter().map(|(_, i)| i).collect()
+}
+
+/// Triangles turned more than this (degrees) against the surface around a loop are its fold:
+/// they face away from it. The faces at a sharp corner or crease stay within it, each 45–55°
+/// from the mean of a 90° crease or a cube corner, 75° from that of a 30° knife edge (at 60°,
+/// a face of a cube corner counted as folded where the rings took in more of the other two,
+/// and the refill cut the corner). 60° → 90°: raw bunny scans 1618 → 1534 loops, Beethoven
+/// 10 → 9.
+const FOLD_TURN_DEG: f32 = 90.0;
+
+/// A fold bigger than this many triangles is not crumpled sampling but a surface of its own.
+const MAX_FOLD_TRIANGLES: usize = 48;
+
+/// Most freed points an unfold may leave out of the mesh. A crumple is a point or two the
+/// front wrapped around, and what the refill does not take in mostly goes back in as a covered
+/// point; a fold that strands more is two layers of a scan the growth took in on both. Raw
+/// bunny scans, with this bound: 2372 -> 1534 loops, 1803 -> 2002 points left out (99.50% ->
+/// 99.45% used); with none (and the folds at 60°, before the stranded points were put back as
+/// covered ones), 1529 loops but 2343 left out; igea 134k's last hole, a fold, needs the one.
+const MAX_UNFOLD_LEFT_OUT: usize = 1;
+
+/// Rings of triangles around a loop whose area-weighted normal is the surface it lies in.
+const SURFACE_RINGS: usize = 4;
+
+/// The triangles within `rings` rings of the vertices `lp`.
+fn rings_around(b: &Builder, lp: &[u32], rings: usize) -> Vec<u32> {
+    let mut verts: Vec<u32> = lp.to_vec();
+    let mut tris: Vec<u32> = Vec::new();
+    for _ in 0..rings {
+        let mut next = Vec::new();
+        for &v in &verts {
+            for t in b.mesh.triangles_at(v) {
+                tris.push(t);
+                next.extend(b.mesh.tris[t as usize]);
+            }
+        }
+        next.sort_unstable();
+        next.dedup();
+        verts = next;
+    }
+    tris.sort_unstable();
+    tris.dedup();
+    tris
+}
+
+/// The surface normal around loop `lp`: the area-weighted mean over a few rings, so that a
+/// fold of a few triangles does not turn it.
+fn surface_normal(b: &Builder, lp: &[u32]) -> Vec3 {
+    rings_around(b, lp, SURFACE_RINGS)
+        .iter()
+        .map(|&t| {
+            let p = b.mesh.tris[t as usize].map(|v| b.pos[v as usize]);
+            (p[1] - p[0]).cross(p[2] - p[0])
+        })
+        .sum::<Vec3>()
+        .normalize_or_zero()
+}
+
+/// The fold that holds loop `lp` open: the triangles turned more than `FOLD_TURN_DEG` against
+/// `surface`, connected through their vertices to the loop's own triangles. `None` when there
+/// is none or it is too big to be one.
+fn fold_at(b: &Builder, lp: &[u32], surface: Vec3) -> Option<Vec<u32>> {
+    let cos_turn = FOLD_TURN_DEG.to_radians().cos();
+    let folded = |t: u32| b.mesh.normals[t as usize].dot(surface) < cos_turn;
+    let mut fold: Vec<u32> = Vec::new();
+    let mut seen: Vec<u32> = lp.to_vec();
+    for &v in lp.iter().filter(|&&v| b.mesh.on_front(v)) {
+        seen.extend(b.mesh.tris[b.mesh.front_tri[v as usize] as usize]);
+    }
+    seen.sort_unstable();
+    seen.dedup();
+    let mut stack = seen.clone();
+    while let Some(v) = stack.pop() {
+        for t in b.mesh.triangles_at(v) {
+            if !folded(t) || fold.contains(&t) {
+                continue;
+            }
+            if fold.len() == MAX_FOLD_TRIANGLES {
+                return None;
+            }
+            fold.push(t);
+            for w in b.mesh.tris[t as usize] {
+                if !seen.contains(&w) {
+                    seen.push(w);
+                    stack.push(w);
+                }
+            }
+        }
+    }
+    (!fold.is_empty()).then_some(fold)
+}
+
+/// A loop held open by a fold: triangles near it turned over against the surface. Takes them
+/// out in one step, with the triangles along the loop (and any a vertex would be left holding
+/// as a second fan), and fills the wider loop that leaves around the points they held; a freed
+/// point the wider loop does not enclose lies under the surface there and goes in as a covered
+/// point does, or stays out (`MAX_UNFOLD_LEFT_OUT`). All or nothing.
+fn unfold_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize, covering: Covering) -> bool {
+    let surface = surface_normal(b, lp);
+    let Some(mut cavity) = fold_at(b, lp, surface) else {
+        return false;
+    };
+    cavity.extend(
+        lp.iter()
+            .filter(|&&v| b.mesh.on_front(v))
+            .map(|&v| b.mesh.front_tri[v as usize]),
+    );
+    cavity.sort_unstable();
+    cavity.dedup();
+    if !close_cavity_fans(b, &mut cavity) {
+        return false;
+    }
+    let touched = b.mesh.touched_by(&cavity, &[]);
+    // Every step below may take triangles out, and a failed one puts them back as new
+    // triangles: undoing the whole takes out all the triangles made since `first` and puts
+    // back all the older ones taken out.
+    let first = b.mesh.tris.len() as u32;
+    b.mesh.start_journal();
+    b.mesh.unlink_triangles(&cavity);
+    b.mesh.link_triangles(&[], b.pos, &touched);
+    let freed: Vec<u32> = touched
+        .iter()
+        .copied()
+        .filter(|&v| !b.mesh.in_mesh(v))
+        .collect();
+    let mut closed = match cavity_loop(b, &touched, max_edges) {
+        Some(wide) if front_is_unfolded(b, &wide, surface) => {
+            (!freed.is_empty() && fill_around_points(b, &wide, &freed, covering))
+                || triangulate_loop(b, &wide, covering)
+        }
+        _ => false,
+    };
+    if closed {
+        // A freed point outside the wider loop lies under the surface around it: it goes in
+        // as the covered points do. Only where that leaves out at most one point does the
+        // fold go.
+        let left_out = freed
+            .iter()
+            .filter(|&&p| !b.mesh.in_mesh(p) && !crate::covered::insert_covered_point(b, p))
+            .count();
+        closed = left_out <= MAX_UNFOLD_LEFT_OUT;
+    }
+    let taken_out = b.mesh.take_journal();
+    if !closed {
+        let made: Vec<u32> = (first..b.mesh.tris.len() as u32)
+            .filter(|&t| b.mesh.tris[t as usize][0] != NONE)
+            .collect();
+        let older: Vec<[u32; 3]> = taken_out
+            .iter()
+            .filter(|&&(t, _)| t < first)
+            .map(|&(_, tri)| tri)
+            .collect();
+        let around = b.mesh.touched_by(&made, &older);
+        b.mesh.unlink_triangles(&made);
+        b.mesh.link_triangles(&older, b.pos, &around);
+    }
+    closed
+}
+
+/// Grows `cavity` until taking it out leaves every vertex with at most one fan: of a vertex
+/// that would keep two or more pieces, all but the biggest join the cavity. False when the
+/// cavity outgrows a fold.
+fn close_cavity_fans(b: &Builder, cavity: &mut Vec<u32>) -> bool {
+    loop {
+        let mut grown = false;
+        for v in b.mesh.touched_by(cavity, &[]) {
+            let mut pieces = fan_pieces(b, v, cavity);
+            if pieces.len() > 1 {
+                pieces.sort_by_key(|p| std::cmp::Reverse(p.len()));
+                cavity.extend(pieces[1..].iter().flatten());
+                grown = true;
+            }
+        }
+        cavity.sort_unstable();
+        cavity.dedup();
+        if cavity.len() > MAX_FOLD_TRIANGLES {
+            return false;
+        }
+        if !grown {
+            return true;
+        }
+    }
+}
+
+/// The pieces vertex `v`'s fan falls into without the triangles `out`: runs of triangles each
+/// holding the edge the one before it ends at.
+fn fan_pieces(b: &Builder, v: u32, out: &[u32]) -> Vec<Vec<u32>> {
+    let fan: Vec<(u32, u32, u32)> = b
+        .mesh
+        .triangles_at(v)
+        .filter(|t| !out.contains(t))
+        .map(|t| {
+            let tri = b.mesh.tris[t as usize];
+            let i = tri.iter().position(|&x| x == v).unwrap_or(0);
+            (t, tri[(i + 1) % 3], tri[(i + 2) % 3])
+        })
+        .collect();
+    // A fan has a few triangles: label each with the least index it is joined to.
+    let mut piece_of: Vec<usize> = (0..fan.len()).collect();
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for i in 0..fan.len() {
+            for j in 0..fan.len() {
+                if fan[i].2 == fan[j].1 && piece_of[i] != piece_of[j] {
+                    let least = piece_of[i].min(piece_of[j]);
+                    (piece_of[i], piece_of[j]) = (least, least);
+                    changed = true;
+                }
+            }
+        }
+    }
+    let mut labels = piece_of.clone();
+    labels.sort_unstable();
+    labels.dedup();
+    labels
+        .into_iter()
+        .map(|l| {
+            (0..fan.len())
+                .filter(|&i| piece_of[i] == l)
+                .map(|i| fan[i].0)
+                .collect()
+        })
+        .collect()
+}
+
+/// The one front loop through the vertices `touched` that a cavity's removal opened; `None`
+/// if they lie on more than one loop or it has more than `max_edges` edges.
+fn cavity_loop(b: &Builder, touched: &[u32], max_edges: usize) -> Option<Vec<u32>> {
+    let on_front: Vec<u32> = touched
+        .iter()
+        .copied()
+        .filter(|&v| b.mesh.on_front(v))
+        .collect();
+    let &start = on_front.first()?;
+    let mut wide = vec![start];
+    let mut x = b.mesh.next[start as usize];
+    while x != start {
+        if x == NONE || wide.len() == max_edges {
+            return None;
+        }
+        wide.push(x);
+        x = b.mesh.next[x as usize];
+    }
+    on_front.iter().all(|v| wide.contains(v)).then_some(wide)
+}
+
+/// Whether every triangle along loop `wide` lies within `FOLD_TURN_DEG` of `surface`: the
+/// fold is out.
+fn front_is_unfolded(b: &Builder, wide: &[u32], surface: Vec3) -> bool {
+    let cos_turn = FOLD_TURN_DEG.to_radians().cos();
+    wide.iter()
+        .all(|&v| b.mesh.normals[b.mesh.front_tri[v as usize] as usize].dot(surface) >= cos_turn)
 }
 
 /// Free angle (degrees) above which a loop vertex is a spike: a sliver poking into the hole,
@@ -996,5 +1257,52 @@ mod tests {
         assert!(!front_loops(&b).iter().any(|lp| lp.contains(&5)));
         assert!(!b.mesh.in_mesh(16));
         assert_eq!(canonical_triangles(&b.mesh).len(), 18);
+    }
+    /// An 8 x 8 unit grid with its square at (2, 2) open and the point at (3, 3) pushed out
+    /// over the square at (5, 4), the way a stray sample of a scan crumples the surface: three
+    /// of its four triangles turn face down over their neighbours, one of them along the hole,
+    /// so no fill of the hole alone can lie flat. The hole takes the fold out with it and closes;
+    /// the stray point goes into the square it lies over, and every triangle faces up.
+    #[test]
+    fn a_hole_held_open_by_a_fold_closes_once_the_fold_is_out() {
+        let mut pos: Vec<Vec3> = (0..64)
+            .map(|i| Vec3::new((i % 8) as f32, (i / 8) as f32, 0.0))
+            .collect();
+        pos[27] = Vec3::new(5.5, 4.3, 0.05);
+        let cloud = TinyCloud::new(&pos);
+        let mut b = cloud.builder();
+        let mut grid = Vec::new();
+        for (x, y) in (0..7u32).flat_map(|y| (0..7u32).map(move |x| (x, y))) {
+            if (x, y) != (2, 2) {
+                let a = y * 8 + x;
+                grid.push([a, a + 1, a + 9]);
+                grid.push([a, a + 9, a + 8]);
+            }
+        }
+        let face_down = |b: &Builder| {
+            canonical_triangles(&b.mesh)
+                .iter()
+                .filter(|t| {
+                    let p = t.map(|v| pos[v as usize]);
+                    (p[1] - p[0]).cross(p[2] - p[0]).z < 0.0
+                })
+                .count()
+        };
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        b.insert_grown(&grid, &mut rep, 0.0).unwrap();
+        assert_eq!(face_down(&b), 3);
+        let hole = vec![18, 19, 27, 26];
+        assert!(front_loops(&b).contains(&hole));
+        assert!(!triangulate_loop(&mut b, &hole, Covering::Refused));
+        // The wider loop has more than 4 edges: nothing changes.
+        let before = canonical_triangles(&b.mesh);
+        assert!(!unfold_and_fill(&mut b, &hole, 4, Covering::Refused));
+        assert_eq!(canonical_triangles(&b.mesh), before);
+        assert!(front_loops(&b).contains(&hole));
+        assert!(unfold_and_fill(&mut b, &hole, 24, Covering::Refused));
+        assert_eq!(front_loops(&b).len(), 1, "only the grid's rim stays open");
+        assert!(b.mesh.in_mesh(27), "the stray point left out");
+        assert_eq!(face_down(&b), 0);
     }
 }

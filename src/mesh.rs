@@ -39,6 +39,9 @@ pub(crate) struct Mesh {
     /// Per vertex: the longest edge any of its triangles has had. It never shrinks, so every
     /// triangle at the vertex lies within this distance of it: the intersection guard's bound.
     longest_edge: Vec<f32>,
+    /// While kept (`start_journal`): every triangle taken out, with its corners, so that a
+    /// change made of many steps, some of which put triangles back as new ones, can be undone.
+    journal: Option<Vec<(u32, [u32; 3])>>,
 }
 
 /// The buffers [`Mesh::check_patch_with`] works in: the effect it reports, and the front links
@@ -78,7 +81,18 @@ impl Mesh {
             front_tri: vec![NONE; n],
             normal_sum: vec![Vec3::ZERO; n],
             longest_edge: vec![0.0; n],
+            journal: None,
         }
+    }
+
+    /// Starts recording the triangles taken out (see `journal`).
+    pub(crate) fn start_journal(&mut self) {
+        self.journal = Some(Vec::new());
+    }
+
+    /// Stops recording; returns the triangles taken out since `start_journal`, in order.
+    pub(crate) fn take_journal(&mut self) -> Vec<(u32, [u32; 3])> {
+        self.journal.take().unwrap_or_default()
     }
 
     /// The mean normal of the triangles at `v` (zero when it has none).
@@ -384,6 +398,9 @@ impl Mesh {
             } else {
                 Vec3::ZERO
             };
+        }
+        if let Some(journal) = &mut self.journal {
+            journal.push((t, tri));
         }
         self.tris[t as usize] = [NONE; 3];
     }

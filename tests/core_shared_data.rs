@@ -103,12 +103,13 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// judging fills by the stacking guard rather than the free sectors igea 1M to 5 loops; the
 /// quadrilateral holes let their diagonals reach past the fillers' bound, igea 1M to 1; the
 /// relaxed pass's stretched moves along rows, igea 1M to 0 loops; the flat ends of parts capped,
-/// the horse's three hoof soles, to 5 loops): more is a regression.
+/// the horse's three hoof soles, to 5 loops; the folds next to a hole taken out with it, igea
+/// to 0 loops and 1 unused): more is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
         ("horse_48485", 5, 8),
-        ("igea_134345", 1, 0),
+        ("igea_134345", 0, 1),
         ("igea_1M_sampled", 0, 14),
         // The truth's own five, the holes in its base (one point more unused since the growth
         // keeps the layer split's pairs apart: its base folds back there).
@@ -155,15 +156,17 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // quadrilateral holes let their diagonals reach past the fillers' bound; 2591, 3433 and 14
     // components before the repairs removed all the triangles they meant to; 2368, 3431 and 12
     // components before the relaxed pass's stretched moves along rows, which change the order
-    // of the moves and so these counts a little either way: igea 1M lost its last loop).
-    assert!(report.boundary_loops <= 2372, "{report:?}");
+    // of the moves and so these counts a little either way: igea 1M lost its last loop; 2372,
+    // 1803 unused and 13 components before the folds next to a hole were taken out with it,
+    // which leaves four more specks of 4-10 triangles among the scans' outliers).
+    assert!(report.boundary_loops <= 1534, "{report:?}");
     assert!(
         mesh.summary.unused_points <= 3428,
         "{} points unused",
         mesh.summary.unused_points
     );
     assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
-    assert!(report.components <= 13, "{report:?}");
+    assert!(report.components <= 17, "{report:?}");
 }
 
 #[test]

@@ -783,17 +783,23 @@ fn cavity_loop(b: &Builder, touched: &[u32], max_edges: usize) -> Option<Vec<u32
         .copied()
         .filter(|&v| b.mesh.on_front(v))
         .collect();
-    let &start = on_front.first()?;
-    let mut wide = vec![start];
-    let mut x = b.mesh.next[start as usize];
-    while x != start {
-        if x == NONE || wide.len() == max_edges {
+    let wide = loop_through(b, *on_front.first()?, max_edges)?;
+    on_front.iter().all(|v| wide.contains(v)).then_some(wide)
+}
+
+/// The front loop through front vertex `v`, from `v` in front order; `None` if it has more
+/// than `max_edges` edges.
+fn loop_through(b: &Builder, v: u32, max_edges: usize) -> Option<Vec<u32>> {
+    let mut lp = vec![v];
+    let mut x = b.mesh.next[v as usize];
+    while x != v {
+        if x == NONE || lp.len() == max_edges {
             return None;
         }
-        wide.push(x);
+        lp.push(x);
         x = b.mesh.next[x as usize];
     }
-    on_front.iter().all(|v| wide.contains(v)).then_some(wide)
+    Some(lp)
 }
 
 /// Whether every triangle along loop `wide` lies within `FOLD_TURN_DEG` of `surface`: the
@@ -884,17 +890,9 @@ fn repair_and_fill(
         if !b.mesh.on_front(v) {
             continue;
         }
-        let mut lp = vec![v];
-        let mut x = b.mesh.next[v as usize];
-        while x != v && x != NONE && lp.len() <= max_edges {
-            lp.push(x);
-            x = b.mesh.next[x as usize];
-        }
-        if x == v && lp.len() <= max_edges && !fill(b, &lp, covering) {
-            all_closed = false;
-        }
-        if lp.len() > max_edges {
-            all_closed = false;
+        match loop_through(b, v, max_edges) {
+            Some(lp) if fill(b, &lp, covering) => {}
+            _ => all_closed = false,
         }
     }
     Ok(all_closed)
@@ -1222,12 +1220,19 @@ mod tests {
 
     /// The triangles of a 3 × 3 grid of unit squares (points `y * 4 + x`) but its centre square.
     fn grid_without_its_centre() -> Vec<[u32; 3]> {
+        grid_without_square(3, (1, 1))
+    }
+
+    /// The triangles of a `side` × `side` grid of unit squares (points `y * (side + 1) + x`)
+    /// but the square whose lower corner is `open`.
+    fn grid_without_square(side: u32, open: (u32, u32)) -> Vec<[u32; 3]> {
+        let row = side + 1;
         let mut grid = Vec::new();
-        for (x, y) in (0..3u32).flat_map(|y| (0..3u32).map(move |x| (x, y))) {
-            if (x, y) != (1, 1) {
-                let a = y * 4 + x;
-                grid.push([a, a + 1, a + 5]);
-                grid.push([a, a + 5, a + 4]);
+        for (x, y) in (0..side).flat_map(|y| (0..side).map(move |x| (x, y))) {
+            if (x, y) != open {
+                let a = y * row + x;
+                grid.push([a, a + 1, a + row + 1]);
+                grid.push([a, a + row + 1, a + row]);
             }
         }
         grid
@@ -1271,14 +1276,7 @@ mod tests {
         pos[27] = Vec3::new(5.5, 4.3, 0.05);
         let cloud = TinyCloud::new(&pos);
         let mut b = cloud.builder();
-        let mut grid = Vec::new();
-        for (x, y) in (0..7u32).flat_map(|y| (0..7u32).map(move |x| (x, y))) {
-            if (x, y) != (2, 2) {
-                let a = y * 8 + x;
-                grid.push([a, a + 1, a + 9]);
-                grid.push([a, a + 9, a + 8]);
-            }
-        }
+        let grid = grid_without_square(7, (2, 2));
         let face_down = |b: &Builder| {
             canonical_triangles(&b.mesh)
                 .iter()

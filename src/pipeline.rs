@@ -11,7 +11,7 @@ use crate::rules::Rules;
 use crate::unionfind::UnionFind;
 use crate::{Error, Params, PointStatus, Summary, Triangulation};
 use crate::{dedup, denoise, flips, holes, seed, tiles, topology};
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use std::ops::ControlFlow;
 use std::time::Instant;
 
@@ -493,7 +493,8 @@ fn count_statuses(summary: &mut Summary, status: &[PointStatus]) {
 }
 
 /// Whether all live points lie on one line, up to the rounding of their own f32 coordinates
-/// (not a fraction of the extent: one far outlier must not make a sphere "collinear").
+/// (not a fraction of the extent: one far outlier must not make a sphere "collinear", nor a
+/// far second object the first).
 fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
     // In f64: a far outlier's squared distance overflows f32, and an infinite rounding bound
     // would call any cloud collinear.
@@ -513,10 +514,24 @@ fn collinear(pos: &[Vec3], alive: &[bool]) -> bool {
         return true;
     }
     let dir = axis / len;
+    // How far off the line the rounding of point q's coordinates can move it: coordinate i
+    // is off by up to eps·|q_i|, of which only the part across the line counts (a far point
+    // along the line, at x = 1e7, is off by a whole unit in x and by nothing across). By the
+    // triangle inequality over the axes, at most Σ eps·|q_i|·√(1 − dir_i²).
+    let across = DVec3::ONE - dir * dir;
+    let across = DVec3::new(
+        across.x.max(0.0).sqrt(),
+        across.y.max(0.0).sqrt(),
+        across.z.max(0.0).sqrt(),
+    );
+    let off = |q: DVec3| f32::EPSILON as f64 * q.abs().dot(across);
+    // The line is as uncertain as its two points, weighed by where along it a point falls (a
+    // far outlier as p1 tilts it by no more than its rounding over its distance).
     live().all(|p| {
         let d = p - p0;
-        let rounding = 16.0 * f32::EPSILON as f64 * (p.length() + p0.length()) + d.length() * 1e-6;
-        (d - dir * d.dot(dir)).length() <= rounding
+        let t = d.dot(dir) / len;
+        let line = (1.0 - t).abs() * off(p0) + t.abs() * off(p1);
+        (d - dir * d.dot(dir)).length() <= 16.0 * (off(p) + line)
     })
 }
 

@@ -889,7 +889,11 @@ impl<'a> Builder<'a> {
             // beyond that point would lie over it too, and leaving the edge open strands the
             // point in a hole: the point itself is the move, if it is not a needle.
             let x = self.covered_refusal;
-            if x == NONE || x == split_tried || !self.alive[x as usize] {
+            if x == NONE
+                || x == split_tried
+                || !self.alive[x as usize]
+                || self.mesh.is_interior(x)
+            {
                 continue;
             }
             split_tried = x;
@@ -1039,6 +1043,9 @@ impl<'a> Builder<'a> {
 
     /// The patch that attaches candidate c to the front edge u→v, if one is valid.
     fn patch_for(&mut self, u: u32, v: u32, c: u32, limits: PatchLimits) -> Option<Move> {
+        // A glue refused for its handle tries no patch: the point an earlier patch was refused
+        // for must not be read as this move's (it may be interior by now).
+        self.covered_refusal = NONE;
         let first = [u, v, c];
         let m = &self.mesh;
         let adjacent = !m.in_mesh(c) || m.next[v as usize] == c || m.prev[u as usize] == c;

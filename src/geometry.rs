@@ -181,11 +181,39 @@ pub(crate) fn triangles_intersect(a: [Vec3; 3], b: [Vec3; 3], shared: &[(usize, 
 /// `triangles_intersect` on f64 corners (the growth's guard passes the caller's coordinates:
 /// a contact that is exact in the file must not be separated by the rounding of the centred
 /// f32 copy the rest of the geometry uses).
+///
+/// The answer does not depend on which triangle comes first: the tests below scale their
+/// tolerances by one triangle's size and project by its normal, so a contact at the tolerance
+/// could pass as `(a, b)` and fail as `(b, a)`, and the guard, which puts the new triangle
+/// first, admitted pairs a check over the finished mesh then found touching (a raw scan's
+/// fill). The pair is put in a fixed order first.
 pub(crate) fn triangles_intersect_f64(
     a: [DVec3; 3],
     b: [DVec3; 3],
     shared: &[(usize, usize)],
 ) -> bool {
+    if comes_before(&b, &a) {
+        let mut swapped = [(0, 0); 3];
+        for (s, &(i, j)) in swapped.iter_mut().zip(shared) {
+            *s = (j, i);
+        }
+        return intersect_in_order(b, a, &swapped[..shared.len().min(3)]);
+    }
+    intersect_in_order(a, b, shared)
+}
+
+/// A total order on triangles by their corners' coordinates.
+fn comes_before(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
+    let (ca, cb) = (a.map(|p| p.to_array()), b.map(|p| p.to_array()));
+    ca.iter()
+        .flatten()
+        .zip(cb.iter().flatten())
+        .map(|(x, y)| x.total_cmp(y))
+        .find(|o| o.is_ne())
+        .is_some_and(|o| o.is_lt())
+}
+
+fn intersect_in_order(a: [DVec3; 3], b: [DVec3; 3], shared: &[(usize, usize)]) -> bool {
     match shared.len() {
         0 => disjoint_triangles_intersect(a, b),
         1 => vertex_sharing_triangles_overlap(a, b, shared[0]),
@@ -488,6 +516,37 @@ mod tests {
         assert!(triangles_intersect(a, b, &[]));
         let c = [v(0., 0., 1.), v(2., 0., 1.), v(0., 2., 1.)];
         assert!(!triangles_intersect(a, c, &[]));
+    }
+
+    #[test]
+    fn the_answer_does_not_depend_on_which_triangle_comes_first() {
+        // Two triangles of a raw scan's fill (centred coordinates) whose edges pass within the
+        // tolerance of each other: as (new, old) the guard admitted them, as (old, new) the
+        // check over the finished mesh found them touching.
+        let a = [
+            v(-0.0060340837, 0.058742896, -0.017926786),
+            v(-0.0060370117, 0.058176324, -0.017863173),
+            v(-0.0068407133, 0.058824748, -0.018512148),
+        ];
+        let b = [
+            v(-0.0064092763, 0.059137747, -0.017696522),
+            v(-0.0064373985, 0.05878383, -0.018219467),
+            v(-0.0057913624, 0.058923483, -0.018499717),
+        ];
+        assert_eq!(
+            triangles_intersect(a, b, &[]),
+            triangles_intersect(b, a, &[])
+        );
+        // Sharing a corner: the shared pair turns round with the triangles.
+        let c = [
+            v(-0.0064, 0.0591, -0.0177),
+            a[0],
+            v(-0.0058, 0.0589, -0.0185),
+        ];
+        assert_eq!(
+            triangles_intersect(a, c, &[(0, 1)]),
+            triangles_intersect(c, a, &[(1, 0)])
+        );
     }
 
     #[test]

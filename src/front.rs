@@ -47,6 +47,15 @@ const MAX_EAR_FOLD_DEG: f32 = 90.0;
 /// intersection guard before the edge is given up.
 const MAX_TRIES_PER_EDGE: usize = 8;
 
+/// A growth triangle that folds against the triangle across its edge by between these two
+/// cosines (26° to the paper's 60°) is checked for facing the other side of the surface than
+/// the mesh around it (`surface_side`): a front turning over at a crease does so in such
+/// steps. Smaller folds are a smooth surface's, whose triangles cannot face away; larger ones
+/// are the crease pass's, which crosses knife edges, where the plane of a neighbourhood is one
+/// face's and the other face's triangles face away from it rightly.
+const SIDE_CHECK_MIN_COS: f32 = 0.5;
+const SIDE_CHECK_MAX_COS: f32 = 0.9;
+
 /// Limits a patch must meet beyond topology.
 #[derive(Clone, Copy)]
 pub(crate) struct PatchLimits {
@@ -176,6 +185,8 @@ pub(crate) struct Builder<'a> {
     later_passes_newest_first: bool,
     scratch: Vec<(f32, u32)>,
     patch_scratch: PatchScratch,
+    /// The neighbourhood the surface-side test fits its plane to, kept between calls.
+    side_scratch: std::cell::Cell<Vec<glam::DVec3>>,
     /// The hole fillers' loop-triangulation tables (see `FillScratch`).
     pub(crate) fill_scratch: crate::loop_triangulation::FillScratch,
     near: Vec<u32>,
@@ -253,6 +264,7 @@ impl<'a> Builder<'a> {
             later_passes_newest_first: false,
             scratch: Vec::new(),
             patch_scratch: PatchScratch::default(),
+            side_scratch: Default::default(),
             fill_scratch: Default::default(),
             near: Vec::new(),
             corners: Vec::new(),
@@ -379,13 +391,38 @@ impl<'a> Builder<'a> {
             return false;
         }
         let folds_ok = effect.consumed.iter().all(|&(_, _, pi, old)| {
-            normals[pi].dot(self.mesh.normals[old as usize]) >= limits.cos_fold
+            let fold = normals[pi].dot(self.mesh.normals[old as usize]);
+            fold >= limits.cos_fold
+                && !(limits.corners_in_sectors
+                    && (SIDE_CHECK_MIN_COS..SIDE_CHECK_MAX_COS).contains(&fold)
+                    && self.turns_over_the_surface(&patch[pi], normals[pi]))
         });
         folds_ok
             && effect
                 .internal
                 .iter()
                 .all(|&(a, b)| normals[a].dot(normals[b]) >= limits.cos_fold)
+    }
+
+    /// Whether triangle `t` (normal `n`) faces the other side of the surface through its first
+    /// corner's neighbourhood than the mesh at its corners does (see `surface_side`).
+    fn turns_over_the_surface(&self, t: &[u32; 3], n: Vec3) -> bool {
+        let mesh_side = t
+            .iter()
+            .filter(|&&v| self.mesh.in_mesh(v))
+            .map(|&v| self.vertex_normal(v))
+            .sum::<Vec3>()
+            .normalize_or_zero();
+        if mesh_side == Vec3::ZERO {
+            return false;
+        }
+        let neighbourhood = std::iter::once(t[0])
+            .chain(self.nbrs.of(t[0]).iter().copied())
+            .map(|v| self.pos[v as usize]);
+        let mut scratch = self.side_scratch.take();
+        let turns = crate::surface_side::turns_over(neighbourhood, n, mesh_side, &mut scratch);
+        self.side_scratch.set(scratch);
+        turns
     }
 
     /// The mean normal of the triangles at `p`.
@@ -889,10 +926,7 @@ impl<'a> Builder<'a> {
             // beyond that point would lie over it too, and leaving the edge open strands the
             // point in a hole: the point itself is the move, if it is not a needle.
             let x = self.covered_refusal;
-            if x == NONE
-                || x == split_tried
-                || !self.alive[x as usize]
-                || self.mesh.is_interior(x)
+            if x == NONE || x == split_tried || !self.alive[x as usize] || self.mesh.is_interior(x)
             {
                 continue;
             }

@@ -38,6 +38,7 @@ mod scan_lines;
 mod seed;
 mod stacking;
 mod surface_fit;
+mod surface_side;
 mod tiles;
 pub mod topology;
 mod unionfind;

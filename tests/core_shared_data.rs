@@ -158,15 +158,17 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // components before the relaxed pass's stretched moves along rows, which change the order
     // of the moves and so these counts a little either way: igea 1M lost its last loop; 2372,
     // 1803 unused and 13 components before the folds next to a hole were taken out with it,
-    // which leaves four more specks of 4-10 triangles among the scans' outliers).
-    assert!(report.boundary_loops <= 1534, "{report:?}");
+    // which leaves four more specks of 4-10 triangles among the scans' outliers; 1534 loops,
+    // 99.45% used and 17 components before the growth refused triangles facing against the
+    // plane of their neighbourhood, which leaves three more specks of 3-6 triangles).
+    assert!(report.boundary_loops <= 1516, "{report:?}");
     assert!(
         mesh.summary.unused_points <= 3428,
         "{} points unused",
         mesh.summary.unused_points
     );
     assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
-    assert!(report.components <= 17, "{report:?}");
+    assert!(report.components <= 20, "{report:?}");
 }
 
 #[test]

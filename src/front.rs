@@ -405,12 +405,18 @@ impl<'a> Builder<'a> {
     }
 
     /// Whether triangle `t` (normal `n`) faces the other side of the surface through its first
-    /// corner's neighbourhood than the mesh at its corners does (see `surface_side`).
+    /// corner's neighbourhood than the mesh there does (see `surface_side`). The mesh's side is
+    /// the mean vertex normal over the triangle's corners and that neighbourhood's meshed
+    /// points: at the corners alone it is the fins' once a front has begun to turn (a fin
+    /// standing across the crease faces along it, and decides nothing), while the faces
+    /// meshed around outnumber them.
     fn turns_over_the_surface(&self, t: &[u32; 3], n: Vec3) -> bool {
         let mesh_side = t
             .iter()
-            .filter(|&&v| self.mesh.in_mesh(v))
-            .map(|&v| self.vertex_normal(v))
+            .copied()
+            .chain(self.nbrs.of(t[0]).iter().copied())
+            .filter(|&v| self.mesh.in_mesh(v))
+            .map(|v| self.vertex_normal(v))
             .sum::<Vec3>()
             .normalize_or_zero();
         if mesh_side == Vec3::ZERO {

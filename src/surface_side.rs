@@ -12,8 +12,8 @@
 //! part, loops of 198 and 200 edges).
 //!
 //! The test compares the triangle with the least-squares plane of its neighbourhood, turned to
-//! face the way the mesh at the triangle's corners faces: a triangle that faces the other way
-//! turns the front over. The plane is trusted only where it is one: on a surface smooth at the
+//! face the way the mesh around it faces (its corners' and its neighbourhood's vertex normals):
+//! a triangle that faces the other way turns the front over. The plane is trusted only where it is one: on a surface smooth at the
 //! scale of the neighbourhood, and at a crease of 60° and wider, where its normal is the
 //! bisector of the two faces' and each face's triangles face its side. Where the neighbourhood
 //! is as thick as it is wide (a thin tube, a crumpled spot of a noisy scan) or the mesh faces

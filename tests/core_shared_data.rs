@@ -160,8 +160,10 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // 1803 unused and 13 components before the folds next to a hole were taken out with it,
     // which leaves four more specks of 4-10 triangles among the scans' outliers; 1534 loops,
     // 99.45% used and 17 components before the growth refused triangles facing against the
-    // plane of their neighbourhood, which leaves three more specks of 3-6 triangles).
-    assert!(report.boundary_loops <= 1516, "{report:?}");
+    // plane of their neighbourhood, which leaves three more specks of 3-6 triangles; 1516
+    // loops and 99.43% used before that test read the mesh's side over the neighbourhood
+    // rather than at the triangle's corners).
+    assert!(report.boundary_loops <= 1415, "{report:?}");
     assert!(
         mesh.summary.unused_points <= 3428,
         "{} points unused",

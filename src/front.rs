@@ -932,8 +932,7 @@ impl<'a> Builder<'a> {
             // beyond that point would lie over it too, and leaving the edge open strands the
             // point in a hole: the point itself is the move, if it is not a needle.
             let x = self.covered_refusal;
-            if x == NONE || x == split_tried || !self.alive[x as usize] || self.mesh.is_interior(x)
-            {
+            if x == NONE || x == split_tried || !self.alive[x as usize] {
                 continue;
             }
             split_tried = x;

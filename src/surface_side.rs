@@ -13,9 +13,10 @@
 //!
 //! The test compares the triangle with the least-squares plane of its neighbourhood, turned to
 //! face the way the mesh around it faces (its corners' and its neighbourhood's vertex normals):
-//! a triangle that faces the other way turns the front over. The plane is trusted only where it is one: on a surface smooth at the
-//! scale of the neighbourhood, and at a crease of 60° and wider, where its normal is the
-//! bisector of the two faces' and each face's triangles face its side. Where the neighbourhood
+//! a triangle that faces the other way turns the front over. The plane is trusted only where
+//! it is one: on a surface smooth at the scale of the neighbourhood, and at a crease of 60° and
+//! wider, where its normal is the bisector of the two faces' and each face's triangles face
+//! its side. Where the neighbourhood
 //! is as thick as it is wide (a thin tube, a crumpled spot of a noisy scan) or the mesh faces
 //! across the plane (a knife edge, whose plane is one face's), nothing is refused.
 
@@ -32,7 +33,7 @@ const MAX_FLATNESS: f64 = 0.35;
 const MIN_SIDE_COS: f32 = 0.3;
 
 /// Whether a triangle of normal `normal` faces the other side of the surface through
-/// `neighbourhood` than the mesh at its corners (mean normal `mesh_side`) does. `scratch` holds
+/// `neighbourhood` than the mesh around it (mean vertex normal `mesh_side`) does. `scratch` holds
 /// the neighbourhood between calls.
 pub(crate) fn turns_over(
     neighbourhood: impl Iterator<Item = Vec3>,

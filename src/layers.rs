@@ -11,7 +11,9 @@
 //! far apart as the neighbourhood is wide, the plane of the point's nearest neighbours.) A noisy
 //! single surface gives heights spread without a gap; a crease gives heights that vary
 //! continuously along the fold. When the gap between the two groups is more than
-//! [`GAP_OVER_SPREAD`] times the thicker group's spread (and not rounding: more than
+//! [`GAP_OVER_SPREAD`] times the thicker group's spread, or their mean heights are more than
+//! [`MIN_SEPARATION`] standard deviations apart (two noisy layers: the spreads grow with the
+//! noise, the means stay the layers' distance apart), and the gap is not rounding (more than
 //! [`MIN_GAP`] of the neighbourhood's radius), the point's neighbours in the other group are
 //! dropped from its row, and it from theirs. Every edge of the mesh joins a point to one of its
 //! neighbours (see `front`), so none crosses the split. The row is then refilled to k from the
@@ -28,6 +30,17 @@ use rayon::prelude::*;
 
 /// How much wider the gap between two height groups must be than the thicker group.
 pub(crate) const GAP_OVER_SPREAD: f32 = 3.0;
+/// Or: how far apart the two groups' mean heights must be, in their pooled standard deviation
+/// (see `separation`). A group's range grows with its noise and its size (about 3.5σ for a
+/// dozen Gaussian heights), so two noisy layers 10σ apart leave a gap of ~6σ, half the 12σ
+/// that three ranges ask: a plate scanned from both sides with a tenth of its thickness in
+/// noise was stitched through by half its triangles (two random sheets of 10k points, 0.3–1.5
+/// spacings apart, three seeds each: 10–72k joining triangles; with this, 0.9–1.6k). One noisy
+/// surface split at its widest gap (at least `MIN_LAYER` heights a side) gives about 3; eight
+/// leaves overlapping raw scans, whose layers are less than that apart, mostly together (raw
+/// bunny scans: 1310 neighbourhoods more split, 1415 → 1414 loops, 2206 → 2352 points unused;
+/// at six, 1604 loops and 2733 unused).
+pub(crate) const MIN_SEPARATION: f64 = 8.0;
 /// The gap must also exceed this fraction of the neighbourhood's radius: two exactly planar
 /// rows of points differ in height only by rounding, whose "gaps" mean nothing.
 pub(crate) const MIN_GAP: f32 = 0.02;
@@ -366,7 +379,8 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Optio
     let m = heights.len();
     let gap = heights[at + 1].0 - heights[at].0;
     let spread = (heights[at].0 - heights[0].0).max(heights[m - 1].0 - heights[at + 1].0);
-    if gap <= GAP_OVER_SPREAD as f64 * spread || gap <= MIN_GAP as f64 * radius {
+    let apart = gap > GAP_OVER_SPREAD as f64 * spread || separation(&heights, at) > MIN_SEPARATION;
+    if !apart || gap <= MIN_GAP as f64 * radius {
         return None;
     }
     // Member 0 is the point itself.
@@ -383,6 +397,21 @@ fn other_layer(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Optio
         own_low,
         radius,
     })
+}
+
+/// How far apart the mean heights of the groups below and above the gap after `at` are, in
+/// their pooled standard deviation (infinite for two exact planes).
+fn separation(heights: &[(f64, usize)], at: usize) -> f64 {
+    let mean_and_squares = |group: &[(f64, usize)]| {
+        let mean = group.iter().map(|h| h.0).sum::<f64>() / group.len() as f64;
+        let squares: f64 = group.iter().map(|h| (h.0 - mean).powi(2)).sum();
+        (mean, squares)
+    };
+    let (low, low_squares) = mean_and_squares(&heights[..=at]);
+    let (high, high_squares) = mean_and_squares(&heights[at + 1..]);
+    // Two means spend two of the heights' degrees of freedom.
+    let deviation = ((low_squares + high_squares) / (heights.len() - 2) as f64).sqrt();
+    (high - low) / deviation
 }
 
 /// The plane of two layers whose points the neighbourhood's own plane (`first`) mixes: in a
@@ -572,6 +601,56 @@ mod tests {
         let single = grid(0.0, 0.0);
         let mut nbrs = rows(&single, 12);
         assert_eq!(split(&single, &mut nbrs, &[true; 100]), 0);
+    }
+
+    /// Gaussian heights (Box–Muller over a fixed LCG), `sigma` wide.
+    fn noise(state: &mut u64, sigma: f32) -> f32 {
+        let mut unit = || {
+            *state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((*state >> 11) as f64 / (1u64 << 53) as f64).max(1e-12)
+        };
+        let (a, b) = (unit(), unit());
+        sigma * ((-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()) as f32
+    }
+
+    #[test]
+    fn two_noisy_sheets_ten_noise_widths_apart_are_split_and_one_noisy_sheet_is_not() {
+        // Sheets 0.3 spacings apart with noise a tenth of that: each sheet's heights range over
+        // ~3.5σ, so the gap between them (~6σ) is under three ranges, but their mean heights
+        // are 10σ apart.
+        let sigma = 0.03;
+        let mut state = 3;
+        let mut noisy = |z: f32, shift: f32| -> Vec<Vec3> {
+            grid(z, shift)
+                .into_iter()
+                .map(|p| p + Vec3::Z * noise(&mut state, sigma))
+                .collect()
+        };
+        let mut pos = noisy(0.0, 0.0);
+        pos.extend(noisy(10.0 * sigma, 0.5));
+        let mut nbrs = rows(&pos, 24);
+        let alive = vec![true; pos.len()];
+        split(&pos, &mut nbrs, &alive);
+        let inner = |i: u32| (2..8).contains(&(i % 100 % 10)) && (2..8).contains(&(i % 100 / 10));
+        for i in (0..pos.len() as u32).filter(|&i| inner(i)) {
+            let low = i < 100;
+            assert!(
+                nbrs.of(i).iter().all(|&j| (j < 100) == low),
+                "point {i} keeps a neighbour on the other sheet: {:?}",
+                nbrs.of(i)
+            );
+        }
+        for seed in 1..=20 {
+            let mut state = seed;
+            let single: Vec<Vec3> = grid(0.0, 0.0)
+                .into_iter()
+                .map(|p| p + Vec3::Z * noise(&mut state, 3.0 * sigma))
+                .collect();
+            let mut nbrs = rows(&single, 24);
+            assert_eq!(split(&single, &mut nbrs, &[true; 100]), 0, "seed {seed}");
+        }
     }
 
     #[test]

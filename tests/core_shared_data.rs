@@ -162,7 +162,9 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // 99.45% used and 17 components before the growth refused triangles facing against the
     // plane of their neighbourhood, which leaves three more specks of 3-6 triangles; 1516
     // loops and 99.43% used before that test read the mesh's side over the neighbourhood
-    // rather than at the triangle's corners).
+    // rather than at the triangle's corners; 1415 loops, 2206 unused and 20 components before
+    // the layer split also read two height groups whose means stand 8 pooled deviations apart
+    // as two layers, which leaves three more patches of 10-39 triangles on a second layer).
     assert!(report.boundary_loops <= 1415, "{report:?}");
     assert!(
         mesh.summary.unused_points <= 3428,
@@ -170,7 +172,7 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
         mesh.summary.unused_points
     );
     assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
-    assert!(report.components <= 20, "{report:?}");
+    assert!(report.components <= 23, "{report:?}");
 }
 
 #[test]

@@ -90,6 +90,53 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
     assert!(loops_all <= 29, "{loops_all} loops over the four pairs");
 }
 
+/// A standard normal deviate (Box–Muller).
+fn gaussian(rng: &mut Rng) -> f32 {
+    let (a, b) = (rng.next_f32().max(1e-7), rng.next_f32());
+    (-2.0 * a.ln()).sqrt() * (std::f32::consts::TAU * b).cos()
+}
+
+#[test]
+fn noisy_sheets_closer_than_the_spacing_are_not_stitched() {
+    // Two 1 × 1 sheets of 10000 random points each (spacing 0.01), 0.6 spacings apart, each
+    // point moved off its sheet by Gaussian noise a tenth of the gap: a thin plate scanned from
+    // both sides by a scanner whose noise is a tenth of the plate's thickness. Each sheet's
+    // heights in a neighbourhood range over ~3.5σ, so the gap between the two groups (~6σ) was
+    // under the three ranges the split asked, and 59% of the triangles joined the sheets
+    // (seed 1: 19250 of 32824, 97.4% of the points used, 162 loops); split by the groups' mean
+    // heights, 10σ apart, under 1% (seeds 1–3: 302, 418 and 237 of ~39200; 99.8–99.9% used,
+    // 38–53 loops).
+    let side = 10_000;
+    let gap = 0.6 * 0.01;
+    for seed in [1, 2, 3] {
+        let mut rng = Rng(seed);
+        let pts: Vec<[f32; 3]> = (0..2 * side)
+            .map(|i| {
+                let z = if i < side { 0.0 } else { gap };
+                [
+                    rng.next_f32(),
+                    rng.next_f32(),
+                    z + 0.1 * gap * gaussian(&mut rng),
+                ]
+            })
+            .collect();
+        let mesh = lot::triangulate(&pts, &lot::Params::default()).unwrap();
+        let report = lot::topology::analyze(pts.len(), &mesh.triangles);
+        assert!(report.is_clean(), "seed {seed}: {report:?}");
+        let bridging = joining(&mesh, side).len();
+        assert!(
+            bridging * 50 <= mesh.triangles.len(),
+            "seed {seed}: {bridging} of {} triangles join the sheets",
+            mesh.triangles.len()
+        );
+        assert!(
+            used_share(&mesh) >= 0.99,
+            "seed {seed}: {}",
+            used_share(&mesh)
+        );
+    }
+}
+
 /// A 60 × 40 plate `thick` thick, its faces and rim sampled at random at one density (spacing
 /// ~0.31), the bottom face's points first, then the top face's, then the rim's.
 const PLATE: (f32, f32) = (60.0, 40.0);

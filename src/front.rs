@@ -177,6 +177,11 @@ pub(crate) struct Builder<'a> {
     pub mesh: Mesh,
     vstamp: Vec<u32>,
     tstamp: Vec<u32>,
+    /// Triangles longer than their corners' neighbourhoods, which the guard's walk over rows
+    /// can miss (see `long_triangles`); inactive unless `index_long_triangles` was called.
+    long: crate::long_triangles::LongTriangles,
+    /// The long triangles near the patch being checked.
+    long_near: Vec<u32>,
     stamp: u32,
     queue: VecDeque<u32>,
     queued: Vec<bool>,
@@ -258,6 +263,8 @@ impl<'a> Builder<'a> {
             mesh: Mesh::new(n),
             vstamp: vec![0; n],
             tstamp: Vec::new(),
+            long: Default::default(),
+            long_near: Vec::new(),
             stamp: 0,
             queue: VecDeque::new(),
             queued: vec![false; n],
@@ -593,6 +600,20 @@ impl<'a> Builder<'a> {
             }
         }
         self.corners = corners;
+        // The long triangles the rows may not reach (see `long_triangles`).
+        self.long.catch_up(&self.mesh, self.pos);
+        let mut long_near = std::mem::take(&mut self.long_near);
+        self.long.near(lo, hi, &mut long_near);
+        for &tri in &long_near {
+            if self.tstamp[tri as usize] != stamp
+                && self.mesh.tris[tri as usize][0] != NONE
+                && ball_meets_box(self.mesh.balls[tri as usize], lo, hi)
+            {
+                self.tstamp[tri as usize] = stamp;
+                self.near.push(tri);
+            }
+        }
+        self.long_near = long_near;
         if wide {
             let ring: Vec<u32> = self.near.clone();
             for tri in ring {
@@ -714,6 +735,12 @@ impl<'a> Builder<'a> {
     pub(crate) fn restore_triangle(&mut self, tri: [u32; 3]) {
         debug_assert!(self.mesh.check_patch(&[tri]).is_some());
         self.mesh.apply_patch(&[tri], self.pos);
+    }
+
+    /// Keeps the triangles longer than one of their corners' k-nearest radii `reach` (taken
+    /// before the layer split) in a spatial index the intersection guard also reads.
+    pub(crate) fn index_long_triangles(&mut self, reach: Vec<f32>) {
+        self.long = crate::long_triangles::LongTriangles::new(reach);
     }
 
     /// Takes in triangles grown elsewhere (the tiles') and queues their front.

@@ -28,6 +28,7 @@ mod grid;
 mod holes;
 mod knn;
 mod layers;
+mod long_triangles;
 mod loop_triangulation;
 mod mesh;
 mod params;

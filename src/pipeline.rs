@@ -172,6 +172,16 @@ fn run_stages(
     rep.force(Stage::Growth, 0.0)?;
     // Two sheets closer than the spacing share neighbourhoods: split them so that no edge
     // joins them (after denoising, which reads the layers of overlapping scans as noise).
+    // Each point's k-nearest radius before the split takes other layers out of its row: the
+    // scale of the densest layer around it, against which a triangle counts as long (see
+    // `long_triangles`).
+    let reach: Vec<f32> = (0..pos.len() as u32)
+        .map(|i| {
+            nbrs.of(i)
+                .last()
+                .map_or(0.0, |&j| pos[i as usize].distance(pos[j as usize]))
+        })
+        .collect();
     let separated = crate::layers::split_layers(&pos, &mut nbrs, &alive, workers, &mut || {
         rep.tick(Stage::Growth, 0.0)
     })?;
@@ -182,6 +192,7 @@ fn run_stages(
         .map(|&c| glam::DVec3::from_array(source.point(c as usize).map(|x| scale.apply(x))))
         .collect();
     let mut b = Builder::new(&pos, &exact, &nbrs, &alive, rules);
+    b.index_long_triangles(reach);
     b.keep_apart(&separated, 0);
     b.hole_edges = params.max_hole_edges;
     let mut seeds = 0usize;

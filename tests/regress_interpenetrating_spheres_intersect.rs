@@ -1,18 +1,17 @@
-//! Known failure, kept as an ignored test until it is fixed (found 2026-12-25 by a stress run of
-//! 1500 random clouds: real crops, noisy and double-layer spheres, thin plates, crossing planes,
-//! quantized cubes, tubes, offsets; this was the only one not clean).
+//! Regression (found 2026-12-25 by a stress run of 1500 random clouds: real crops at uneven
+//! density, noisy and double-layer spheres, thin plates, crossing planes, quantized cubes,
+//! tubes, far offsets, random parameters; this was the only one not clean).
 //!
 //! Two unit spheres whose centres are ~0.01 apart, 19787 and 4450 points (density 4.4 : 1),
-//! cross each other along a circle. The mesh is manifold and oriented but has 4 intersecting
+//! cross each other along a circle. The mesh was manifold and oriented but had 4 intersecting
 //! pairs: a hole fill on the sparse sphere made a triangle with 8–11 spacing edges (of the
-//! combined cloud), and later a covered point's fan of 4 triangles on the dense sphere was put
-//! in across it. The intersection guard gathers the triangles near a patch from the mesh
+//! combined cloud), and later a covered point's fan of 4 triangles on the dense sphere went in
+//! across it. The intersection guard gathered the triangles near a patch only through the mesh
 //! vertices in its corners' k-nearest rows; the long triangle's corners rank 29–86 among the
 //! fan's corners' nearest points (beyond k = 24, and the layer split had taken the sparse
-//! sphere's points out of those rows anyway), so it was never tested. A triangle much longer
-//! than the k-nearest radius where it passes is invisible to the guard: a complete fix needs
-//! a spatial index of such long triangles (or of every vertex's fan reach), not a wider walk
-//! over rows (two hops and the hole fillers' wide ring both still miss it).
+//! sphere's points out of those rows anyway), so it was never tested. Two-hop rows and the hole
+//! fillers' wide ring still missed it. Fixed by indexing such long triangles in space
+//! (`src/long_triangles.rs`).
 
 mod common;
 
@@ -53,7 +52,6 @@ fn sphere(r: &mut XorShift, n: usize, centre: [f32; 3], radius: f32) -> Vec<[f32
 }
 
 #[test]
-#[ignore = "known failure: the intersection guard misses triangles far longer than the k-nearest radius"]
 fn interpenetrating_spheres_of_uneven_density_give_no_intersections() {
     let mut r = XorShift(1664u64.wrapping_mul(0x9E3779B97F4A7C15) | 1);
     assert_eq!(r.below(14), 4, "the stress run's cloud kind");

@@ -1,0 +1,215 @@
+//! Triangles longer than the neighbourhoods they pass through, indexed in space for the
+//! intersection guard.
+//!
+//! The guard (`Builder::patch_intersects`) finds the triangles near a patch through the mesh
+//! vertices in its corners' k-nearest rows. That sees every triangle whose corners lie within
+//! those rows' reach, which holds for the growth's own triangles (each new edge joins a point to
+//! one of its neighbours) but not for a triangle much longer than the neighbourhoods where it
+//! passes: a hole fill on a sparse layer crossing a layer ten times denser, whose points' rows
+//! hold none of its corners (two unit spheres 0.01 apart, 19787 and 4450 points, crossing each
+//! other: a covered point's fan on the dense sphere went in across a sparse-sphere fill with
+//! 8–11 spacing edges, 4 intersecting pairs). So every triangle longer than the k-nearest
+//! radius of one of its corners — measured before the layer split, which takes a sparse layer's
+//! points out of a dense layer's rows — is also kept in a hash grid of cells two median radii
+//! wide, and the guard adds those whose cells its patch's box overlaps. On a clean sampling
+//! such triangles are rare (hole fills across a gap, stretched moves), so the grid stays small.
+
+use crate::mesh::{Mesh, NONE};
+use glam::Vec3;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Cells a triangle may cover in the grid; a larger one goes on a list every query reads.
+const MAX_CELLS_PER_TRIANGLE: i64 = 512;
+
+/// A multiply-rotate hash for cell keys: the guard looks cells up on every patch, and the
+/// default hasher (SipHash, built against adversarial keys) costs more than the lookup.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+    fn write_i32(&mut self, v: i32) {
+        self.write_u64(v as u32 as u64);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+/// The index. Inactive (indexing nothing) until given the points' radii.
+#[derive(Default)]
+pub(crate) struct LongTriangles {
+    /// Per point: the distance to its k-th nearest neighbour (before the layer split).
+    reach: Vec<f32>,
+    /// The grid's cell size: twice the median radius.
+    cell: f32,
+    cells: HashMap<[i32; 3], Vec<u32>, BuildHasherDefault<CellHasher>>,
+    /// Long triangles too large for the grid.
+    huge: Vec<u32>,
+    /// Triangle slots looked at so far (the mesh only appends triangles; removed ones stay as
+    /// `NONE` slots, which the guard skips).
+    indexed: usize,
+}
+
+impl LongTriangles {
+    /// An index over the points whose k-nearest radii are `reach`.
+    pub(crate) fn new(mut reach: Vec<f32>) -> LongTriangles {
+        let mut finite: Vec<f32> = reach
+            .iter()
+            .copied()
+            .filter(|r| r.is_finite() && *r > 0.0)
+            .collect();
+        let cell = if finite.is_empty() {
+            0.0
+        } else {
+            let mid = finite.len() / 2;
+            2.0 * *finite.select_nth_unstable_by(mid, f32::total_cmp).1
+        };
+        if cell <= 0.0 || !cell.is_finite() {
+            reach.clear();
+        }
+        LongTriangles {
+            reach,
+            cell,
+            ..LongTriangles::default()
+        }
+    }
+
+    /// Takes in the triangles the mesh gained since the last call.
+    pub(crate) fn catch_up(&mut self, mesh: &Mesh, pos: &[Vec3]) {
+        if self.reach.is_empty() {
+            return;
+        }
+        while self.indexed < mesh.tris.len() {
+            let t = self.indexed as u32;
+            self.indexed += 1;
+            let tri = mesh.tris[t as usize];
+            if tri[0] == NONE {
+                continue;
+            }
+            let p = tri.map(|v| pos[v as usize]);
+            let longest = (0..3)
+                .map(|i| p[i].distance(p[(i + 1) % 3]))
+                .fold(0.0f32, f32::max);
+            let shortest_reach = tri
+                .iter()
+                .map(|&v| self.reach[v as usize])
+                .fold(f32::INFINITY, f32::min);
+            if longest > shortest_reach {
+                self.insert(t, p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2]));
+            }
+        }
+    }
+
+    fn insert(&mut self, t: u32, lo: Vec3, hi: Vec3) {
+        let (a, b) = (self.key(lo), self.key(hi));
+        let count: i64 = (0..3).map(|i| b[i] as i64 - a[i] as i64 + 1).product();
+        if count > MAX_CELLS_PER_TRIANGLE {
+            self.huge.push(t);
+            return;
+        }
+        for x in a[0]..=b[0] {
+            for y in a[1]..=b[1] {
+                for z in a[2]..=b[2] {
+                    self.cells.entry([x, y, z]).or_default().push(t);
+                }
+            }
+        }
+    }
+
+    fn key(&self, p: Vec3) -> [i32; 3] {
+        // Clamped: a stray point far off the cloud must not overflow the cell index.
+        let limit = (1i64 << 30) as f32;
+        (p / self.cell)
+            .floor()
+            .to_array()
+            .map(|c| c.clamp(-limit, limit) as i32)
+    }
+
+    /// The long triangles whose cells meet the box `lo`..`hi`, into `out` (cleared first),
+    /// sorted by index (removed ones included).
+    pub(crate) fn near(&self, lo: Vec3, hi: Vec3, out: &mut Vec<u32>) {
+        out.clear();
+        if self.reach.is_empty() || (self.cells.is_empty() && self.huge.is_empty()) {
+            return;
+        }
+        out.extend_from_slice(&self.huge);
+        let (a, b) = (self.key(lo), self.key(hi));
+        let count: i64 = (0..3).map(|i| b[i] as i64 - a[i] as i64 + 1).product();
+        if count > MAX_CELLS_PER_TRIANGLE {
+            // A patch this large (against the cells) reads every cell.
+            out.extend(self.cells.values().flatten());
+        } else {
+            for x in a[0]..=b[0] {
+                for y in a[1]..=b[1] {
+                    for z in a[2]..=b[2] {
+                        if let Some(list) = self.cells.get(&[x, y, z]) {
+                            out.extend_from_slice(list);
+                        }
+                    }
+                }
+            }
+        }
+        // Sorted, so that the guard meets them in the same order on every run.
+        out.sort_unstable();
+        out.dedup();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_triangle_longer_than_its_corners_reach_is_found_far_from_its_corners() {
+        // A 10-wide triangle (reach 1 at every point) and a small one (edges 0.5) apart from it.
+        let pos = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(10.0, 0.0, 0.0),
+            Vec3::new(0.0, 10.0, 0.0),
+            Vec3::new(20.0, 0.0, 0.0),
+            Vec3::new(20.5, 0.0, 0.0),
+            Vec3::new(20.0, 0.5, 0.0),
+        ];
+        let mut mesh = Mesh::new(pos.len());
+        mesh.apply_patch(&[[0, 1, 2]], &pos);
+        mesh.apply_patch(&[[3, 4, 5]], &pos);
+        let mut index = LongTriangles::new(vec![1.0; pos.len()]);
+        index.catch_up(&mesh, &pos);
+        let mut found = Vec::new();
+        // A box over the big triangle's middle, four radii from any of its corners.
+        index.near(
+            Vec3::new(4.0, 4.0, -0.1),
+            Vec3::new(4.2, 4.2, 0.1),
+            &mut found,
+        );
+        assert_eq!(found, vec![0]);
+        // The small one is left to the rows.
+        index.near(
+            Vec3::new(20.1, 0.1, -0.1),
+            Vec3::new(20.2, 0.2, 0.1),
+            &mut found,
+        );
+        assert!(found.is_empty());
+        // Nothing is indexed without radii.
+        let mut off = LongTriangles::new(Vec::new());
+        off.catch_up(&mesh, &pos);
+        off.near(
+            Vec3::new(4.0, 4.0, -0.1),
+            Vec3::new(4.2, 4.2, 0.1),
+            &mut found,
+        );
+        assert!(found.is_empty());
+    }
+}

@@ -132,7 +132,7 @@ pub(crate) fn select(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool]) -> Vec<Ver
 fn fit(pos: &[Vec3], nbrs: &Neighbours, alive: &[bool], i: u32) -> Fit {
     let row = nbrs.of(i);
     let p = pos[i as usize];
-    let radius = row.last().map_or(0.0, |&j| p.distance(pos[j as usize]));
+    let radius = nbrs.radius2_of(i, pos).sqrt();
     let offsets: Vec<DVec3> = std::iter::once(i)
         .chain(row.iter().copied())
         .filter(|&j| alive[j as usize])

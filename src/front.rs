@@ -252,13 +252,7 @@ impl<'a> Builder<'a> {
             nbrs,
             alive,
             rules,
-            reach2: (0..n as u32)
-                .map(|p| {
-                    nbrs.of(p)
-                        .last()
-                        .map_or(0.0, |&q| pos[p as usize].distance_squared(pos[q as usize]))
-                })
-                .collect(),
+            reach2: (0..n as u32).map(|p| nbrs.radius2_of(p, pos)).collect(),
             gate: None,
             mesh: Mesh::new(n),
             vstamp: vec![0; n],

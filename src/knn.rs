@@ -38,6 +38,14 @@ impl Neighbours {
         let len = row.iter().position(|&j| j == NONE).unwrap_or(self.k);
         &row[..len]
     }
+
+    /// The squared distance from point `i` (at `pos[i]`) to the last of its neighbours: its
+    /// k-nearest radius², or 0 for an empty row.
+    pub(crate) fn radius2_of(&self, i: u32, pos: &[glam::Vec3]) -> f32 {
+        self.of(i)
+            .last()
+            .map_or(0.0, |&j| pos[i as usize].distance_squared(pos[j as usize]))
+    }
 }
 
 /// The best k (distance², index) pairs of a shell search. Offers below the current k-th go

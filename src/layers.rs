@@ -579,6 +579,20 @@ mod tests {
             .collect()
     }
 
+    /// Every point of two 10 × 10 sheets (`grid`, the first 100 points one sheet) away from
+    /// the sheets' border has only neighbours on its own sheet.
+    fn assert_inner_rows_keep_their_sheet(nbrs: &Neighbours, n: usize) {
+        let inner = |i: u32| (2..8).contains(&(i % 100 % 10)) && (2..8).contains(&(i % 100 / 10));
+        for i in (0..n as u32).filter(|&i| inner(i)) {
+            let low = i < 100;
+            assert!(
+                nbrs.of(i).iter().all(|&j| (j < 100) == low),
+                "point {i} keeps a neighbour on the other sheet: {:?}",
+                nbrs.of(i)
+            );
+        }
+    }
+
     #[test]
     fn two_close_sheets_are_split_and_one_sheet_is_not() {
         let mut pos = grid(0.0, 0.0);
@@ -589,15 +603,7 @@ mod tests {
         // Away from the sheets' border (at a corner the neighbourhood is so lopsided that the
         // first look may miss the layers; the catalogue's 30 × 30 sheets check that no
         // triangle joins them even there).
-        let inner = |i: u32| (2..8).contains(&(i % 100 % 10)) && (2..8).contains(&(i % 100 / 10));
-        for i in (0..pos.len() as u32).filter(|&i| inner(i)) {
-            let low = i < 100;
-            assert!(
-                nbrs.of(i).iter().all(|&j| (j < 100) == low),
-                "point {i} keeps a neighbour on the other sheet: {:?}",
-                nbrs.of(i)
-            );
-        }
+        assert_inner_rows_keep_their_sheet(&nbrs, pos.len());
         let single = grid(0.0, 0.0);
         let mut nbrs = rows(&single, 12);
         assert_eq!(split(&single, &mut nbrs, &[true; 100]), 0);
@@ -633,15 +639,7 @@ mod tests {
         let mut nbrs = rows(&pos, 24);
         let alive = vec![true; pos.len()];
         split(&pos, &mut nbrs, &alive);
-        let inner = |i: u32| (2..8).contains(&(i % 100 % 10)) && (2..8).contains(&(i % 100 / 10));
-        for i in (0..pos.len() as u32).filter(|&i| inner(i)) {
-            let low = i < 100;
-            assert!(
-                nbrs.of(i).iter().all(|&j| (j < 100) == low),
-                "point {i} keeps a neighbour on the other sheet: {:?}",
-                nbrs.of(i)
-            );
-        }
+        assert_inner_rows_keep_their_sheet(&nbrs, pos.len());
         for seed in 1..=20 {
             let mut state = seed;
             let single: Vec<Vec3> = grid(0.0, 0.0)

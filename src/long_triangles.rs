@@ -113,19 +113,26 @@ impl LongTriangles {
     }
 
     fn insert(&mut self, t: u32, lo: Vec3, hi: Vec3) {
-        let (a, b) = (self.key(lo), self.key(hi));
-        let count: i64 = (0..3).map(|i| b[i] as i64 - a[i] as i64 + 1).product();
-        if count > MAX_CELLS_PER_TRIANGLE {
-            self.huge.push(t);
-            return;
-        }
-        for x in a[0]..=b[0] {
-            for y in a[1]..=b[1] {
-                for z in a[2]..=b[2] {
-                    self.cells.entry([x, y, z]).or_default().push(t);
+        match self.cells_over(lo, hi) {
+            Some(keys) => {
+                for key in keys {
+                    self.cells.entry(key).or_default().push(t);
                 }
             }
+            None => self.huge.push(t),
         }
+    }
+
+    /// The keys of the cells the box `lo`..`hi` overlaps, or `None` when they are more than
+    /// `MAX_CELLS_PER_TRIANGLE`.
+    fn cells_over(&self, lo: Vec3, hi: Vec3) -> Option<impl Iterator<Item = [i32; 3]> + use<>> {
+        let (a, b) = (self.key(lo), self.key(hi));
+        let count: i64 = (0..3).map(|i| b[i] as i64 - a[i] as i64 + 1).product();
+        (count <= MAX_CELLS_PER_TRIANGLE).then(|| {
+            (a[0]..=b[0]).flat_map(move |x| {
+                (a[1]..=b[1]).flat_map(move |y| (a[2]..=b[2]).map(move |z| [x, y, z]))
+            })
+        })
     }
 
     fn key(&self, p: Vec3) -> [i32; 3] {
@@ -145,21 +152,16 @@ impl LongTriangles {
             return;
         }
         out.extend_from_slice(&self.huge);
-        let (a, b) = (self.key(lo), self.key(hi));
-        let count: i64 = (0..3).map(|i| b[i] as i64 - a[i] as i64 + 1).product();
-        if count > MAX_CELLS_PER_TRIANGLE {
-            // A patch this large (against the cells) reads every cell.
-            out.extend(self.cells.values().flatten());
-        } else {
-            for x in a[0]..=b[0] {
-                for y in a[1]..=b[1] {
-                    for z in a[2]..=b[2] {
-                        if let Some(list) = self.cells.get(&[x, y, z]) {
-                            out.extend_from_slice(list);
-                        }
+        match self.cells_over(lo, hi) {
+            Some(keys) => {
+                for key in keys {
+                    if let Some(list) = self.cells.get(&key) {
+                        out.extend_from_slice(list);
                     }
                 }
             }
+            // A patch this large (against the cells) reads every cell.
+            None => out.extend(self.cells.values().flatten()),
         }
         // Sorted, so that the guard meets them in the same order on every run.
         out.sort_unstable();

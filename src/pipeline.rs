@@ -176,11 +176,7 @@ fn run_stages(
     // scale of the densest layer around it, against which a triangle counts as long (see
     // `long_triangles`).
     let reach: Vec<f32> = (0..pos.len() as u32)
-        .map(|i| {
-            nbrs.of(i)
-                .last()
-                .map_or(0.0, |&j| pos[i as usize].distance(pos[j as usize]))
-        })
+        .map(|i| nbrs.radius2_of(i, &pos).sqrt())
         .collect();
     let separated = crate::layers::split_layers(&pos, &mut nbrs, &alive, workers, &mut || {
         rep.tick(Stage::Growth, 0.0)

@@ -90,12 +90,6 @@ fn randomly_sampled_sheets_closer_than_the_spacing_are_not_stitched() {
     assert!(loops_all <= 29, "{loops_all} loops over the four pairs");
 }
 
-/// A standard normal deviate (Box–Muller).
-fn gaussian(rng: &mut Rng) -> f32 {
-    let (a, b) = (rng.next_f32().max(1e-7), rng.next_f32());
-    (-2.0 * a.ln()).sqrt() * (std::f32::consts::TAU * b).cos()
-}
-
 #[test]
 fn noisy_sheets_closer_than_the_spacing_are_not_stitched() {
     // Two 1 × 1 sheets of 10000 random points each (spacing 0.01), 0.6 spacings apart, each
@@ -116,7 +110,7 @@ fn noisy_sheets_closer_than_the_spacing_are_not_stitched() {
                 [
                     rng.next_f32(),
                     rng.next_f32(),
-                    z + 0.1 * gap * gaussian(&mut rng),
+                    z + 0.1 * gap * rng.gaussian(),
                 ]
             })
             .collect();

@@ -16,6 +16,12 @@ impl Rng {
             .wrapping_add(1442695040888963407);
         ((self.0 >> 40) as f32) / (1u64 << 24) as f32
     }
+
+    /// A standard normal deviate (Box–Muller over two draws).
+    pub fn gaussian(&mut self) -> f32 {
+        let (a, b) = (self.next_f32().max(1e-7), self.next_f32());
+        (-2.0 * a.ln()).sqrt() * (TAU * b).cos()
+    }
 }
 
 /// Points spread evenly on a sphere (Fibonacci spiral), slightly jittered.

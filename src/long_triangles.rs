@@ -10,17 +10,26 @@
 //! other: a covered point's fan on the dense sphere went in across a sparse-sphere fill with
 //! 8–11 spacing edges, 4 intersecting pairs). So every triangle longer than the k-nearest
 //! radius of one of its corners — measured before the layer split, which takes a sparse layer's
-//! points out of a dense layer's rows — is also kept in a hash grid of cells two median radii
-//! wide, and the guard adds those whose cells its patch's box overlaps. On a clean sampling
-//! such triangles are rare (hole fills across a gap, stretched moves), so the grid stays small.
+//! points out of a dense layer's rows — is also kept in a spatial index, and the guard adds
+//! those whose cells its patch's box overlaps. On a clean sampling such triangles are rare
+//! (hole fills across a gap, stretched moves), so the index stays small.
+//!
+//! The index is a stack of hash grids whose cells double in size from level to level, the
+//! finest two median radii wide; a triangle goes in the finest level whose cells are at least
+//! as wide as its box, so it covers at most two cells along each axis, whatever its size. One
+//! grid of fine cells was not enough: on a terrestrial scan, whose density falls with the
+//! square of the range, the far triangles are a hundred median radii long; each covered more
+//! cells than a grid can hold per triangle, went on a list every query read and sorted, and
+//! the growth of 306k points took 24 s (all but 3 in that list).
 
 use crate::mesh::{Mesh, NONE};
 use glam::Vec3;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
-/// Cells a triangle may cover in the grid; a larger one goes on a list every query reads.
-const MAX_CELLS_PER_TRIANGLE: i64 = 512;
+/// Levels of the stack: cells from two median radii to 2^63 times that, past any finite
+/// triangle of a cloud scaled to fit f32 (a larger one goes in the top level, whose keys clamp).
+const LEVELS: usize = 64;
 
 /// A multiply-rotate hash for cell keys: the guard looks cells up on every patch, and the
 /// default hasher (SipHash, built against adversarial keys) costs more than the lookup.
@@ -47,16 +56,46 @@ impl Hasher for CellHasher {
     }
 }
 
+type Cells = HashMap<[i32; 3], Vec<u32>, BuildHasherDefault<CellHasher>>;
+
+/// One grid of the stack.
+struct Level {
+    cell: f32,
+    cells: Cells,
+}
+
+impl Level {
+    fn key(&self, p: Vec3) -> [i32; 3] {
+        // Clamped: a stray point far off the cloud must not overflow the cell index.
+        let limit = (1i64 << 30) as f32;
+        (p / self.cell)
+            .floor()
+            .to_array()
+            .map(|c| c.clamp(-limit, limit) as i32)
+    }
+
+    /// The keys of the cells that the box `lo`..`hi` overlaps, as two corner keys, and how many
+    /// there are.
+    fn key_range(&self, lo: Vec3, hi: Vec3) -> ([i32; 3], [i32; 3], i64) {
+        let (a, b) = (self.key(lo), self.key(hi));
+        // Saturating: the keys clamp to 2^30 either way, so a box over a stray point's range
+        // spans up to 2^93 cells.
+        let count = (0..3)
+            .map(|i| b[i] as i64 - a[i] as i64 + 1)
+            .fold(1i64, i64::saturating_mul);
+        (a, b, count)
+    }
+}
+
 /// The index. Inactive (indexing nothing) until given the points' radii.
 #[derive(Default)]
 pub(crate) struct LongTriangles {
     /// Per point: the distance to its k-th nearest neighbour (before the layer split).
     reach: Vec<f32>,
-    /// The grid's cell size: twice the median radius.
+    /// The finest level's cell size: twice the median radius.
     cell: f32,
-    cells: HashMap<[i32; 3], Vec<u32>, BuildHasherDefault<CellHasher>>,
-    /// Long triangles too large for the grid.
-    huge: Vec<u32>,
+    /// Level i has cells `cell` × 2^i wide; made when a triangle first needs it.
+    levels: Vec<Level>,
     /// Triangle slots looked at so far (the mesh only appends triangles; removed ones stay as
     /// `NONE` slots, which the guard skips).
     indexed: usize,
@@ -113,55 +152,57 @@ impl LongTriangles {
     }
 
     fn insert(&mut self, t: u32, lo: Vec3, hi: Vec3) {
-        match self.cells_over(lo, hi) {
-            Some(keys) => {
-                for key in keys {
-                    self.cells.entry(key).or_default().push(t);
+        let size = (hi - lo).max_element();
+        let mut level = 0;
+        let mut cell = self.cell;
+        while cell < size && level + 1 < LEVELS {
+            cell *= 2.0;
+            level += 1;
+        }
+        while self.levels.len() <= level {
+            let cell = self.cell * 2f32.powi(self.levels.len() as i32);
+            self.levels.push(Level {
+                cell,
+                cells: Cells::default(),
+            });
+        }
+        let grid = &mut self.levels[level];
+        let (a, b, _) = grid.key_range(lo, hi);
+        for x in a[0]..=b[0] {
+            for y in a[1]..=b[1] {
+                for z in a[2]..=b[2] {
+                    grid.cells.entry([x, y, z]).or_default().push(t);
                 }
             }
-            None => self.huge.push(t),
         }
-    }
-
-    /// The keys of the cells the box `lo`..`hi` overlaps, or `None` when they are more than
-    /// `MAX_CELLS_PER_TRIANGLE`.
-    fn cells_over(&self, lo: Vec3, hi: Vec3) -> Option<impl Iterator<Item = [i32; 3]> + use<>> {
-        let (a, b) = (self.key(lo), self.key(hi));
-        let count: i64 = (0..3).map(|i| b[i] as i64 - a[i] as i64 + 1).product();
-        (count <= MAX_CELLS_PER_TRIANGLE).then(|| {
-            (a[0]..=b[0]).flat_map(move |x| {
-                (a[1]..=b[1]).flat_map(move |y| (a[2]..=b[2]).map(move |z| [x, y, z]))
-            })
-        })
-    }
-
-    fn key(&self, p: Vec3) -> [i32; 3] {
-        // Clamped: a stray point far off the cloud must not overflow the cell index.
-        let limit = (1i64 << 30) as f32;
-        (p / self.cell)
-            .floor()
-            .to_array()
-            .map(|c| c.clamp(-limit, limit) as i32)
     }
 
     /// The long triangles whose cells meet the box `lo`..`hi`, into `out` (cleared first),
     /// sorted by index (removed ones included).
     pub(crate) fn near(&self, lo: Vec3, hi: Vec3, out: &mut Vec<u32>) {
         out.clear();
-        if self.reach.is_empty() || (self.cells.is_empty() && self.huge.is_empty()) {
-            return;
-        }
-        out.extend_from_slice(&self.huge);
-        match self.cells_over(lo, hi) {
-            Some(keys) => {
-                for key in keys {
-                    if let Some(list) = self.cells.get(&key) {
-                        out.extend_from_slice(list);
+        for grid in &self.levels {
+            if grid.cells.is_empty() {
+                continue;
+            }
+            let (a, b, count) = grid.key_range(lo, hi);
+            if count <= grid.cells.len() as i64 {
+                for x in a[0]..=b[0] {
+                    for y in a[1]..=b[1] {
+                        for z in a[2]..=b[2] {
+                            if let Some(list) = grid.cells.get(&[x, y, z]) {
+                                out.extend_from_slice(list);
+                            }
+                        }
                     }
                 }
+            } else {
+                // A box wider than this level's occupied cells: they are read instead.
+                let inside = |k: &[i32; 3]| (0..3).all(|i| (a[i]..=b[i]).contains(&k[i]));
+                for (_, list) in grid.cells.iter().filter(|(k, _)| inside(k)) {
+                    out.extend_from_slice(list);
+                }
             }
-            // A patch this large (against the cells) reads every cell.
-            None => out.extend(self.cells.values().flatten()),
         }
         // Sorted, so that the guard meets them in the same order on every run.
         out.sort_unstable();
@@ -213,5 +254,45 @@ mod tests {
             &mut found,
         );
         assert!(found.is_empty());
+    }
+
+    #[test]
+    fn a_query_meets_only_the_long_triangles_near_it_whatever_their_size() {
+        // Rows of triangles on a plane, a thousand radii long at the far end and one at the near
+        // end (a terrestrial scan's), with every radius one: all long.
+        let mut pos = Vec::new();
+        let mut x = 0.0f32;
+        let mut size = 2.0f32;
+        while x < 1e6 {
+            for y in 0..4 {
+                let y = y as f32 * 2.0 * size;
+                pos.extend([
+                    Vec3::new(x, y, 0.0),
+                    Vec3::new(x + size, y, 0.0),
+                    Vec3::new(x, y + size, 0.0),
+                ]);
+            }
+            x += 1.5 * size;
+            size *= 1.05;
+        }
+        let mut mesh = Mesh::new(pos.len());
+        for t in 0..pos.len() as u32 / 3 {
+            mesh.apply_patch(&[[3 * t, 3 * t + 1, 3 * t + 2]], &pos);
+        }
+        let mut index = LongTriangles::new(vec![1.0; pos.len()]);
+        index.catch_up(&mesh, &pos);
+        let total = mesh.tris.len();
+        let mut found = Vec::new();
+        for t in [0, total / 2, total - 1] {
+            // A box at the middle of triangle t's longest edge.
+            let mid = 0.5 * (pos[3 * t] + pos[3 * t + 1]);
+            let half = Vec3::splat(0.25);
+            index.near(mid - half, mid + half, &mut found);
+            assert!(found.contains(&(t as u32)), "{t}: {found:?}");
+            // Its neighbours in the row and the next rows, not every triangle: cells two radii
+            // wide took the ones past 512 cells in every answer (here ~3/4 of them).
+            assert!(found.len() <= 40, "{t}: {} of {total}", found.len());
+        }
+        assert!(total > 300, "{total}");
     }
 }

@@ -316,7 +316,7 @@ fn terrestrial_scan(r: &mut Rng) -> (String, Cloud) {
 
 fn generate(r: &mut Rng, real: &[Cloud]) -> (String, Cloud) {
     let (name, mut pts) = loop {
-        match r.below(14) {
+        match r.below(15) {
             0..=3 if !real.is_empty() => break crop(r, real),
             4 => break noisy_spheres(r),
             5 => break plate(r),
@@ -328,8 +328,9 @@ fn generate(r: &mut Rng, real: &[Cloud]) -> (String, Cloud) {
             11 if !real.is_empty() => break offset(r, real),
             12 => break flat_strip(r),
             13 => break holed_box(r),
-            _ if real.is_empty() => continue,
-            _ => break scan_lines(r),
+            14 => break scan_lines(r),
+            // A crop or an offset without the shared clouds: draw again.
+            _ => continue,
         }
     };
     // Sometimes: exact duplicates of random points.

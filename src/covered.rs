@@ -339,8 +339,21 @@ fn fill_cavity_from(b: &mut Builder, p: u32, cavity: &[u32]) -> bool {
 /// Whether the fan from `p` over the cavity has no degenerate triangle and folds no more than
 /// its limits let it (`fold_margin`), as the growth's fold checks would judge it.
 fn fan_folds_within(b: &Builder, p: u32, cavity: &[u32], fan: &[[u32; 3]]) -> bool {
-    let degenerate = fan.iter().any(|&t| normal_of(b, t) == Vec3::ZERO);
+    let degenerate = fan.iter().any(|&t| is_needle(b, t));
     !degenerate && fold_margin(b, p, cavity) >= 0.0
+}
+
+/// Largest angle (radians: 179°) of a fan triangle. A point on a scan line lies on the cavity's
+/// rim edge between its two neighbours along the line, and its fan then holds the needle of
+/// those three points, whose normal rounding decides: the intersection guard let one through
+/// that crossed two triangles at its tip (a crop of the raw bunny scans, stress seed 7010).
+const MAX_FAN_ANGLE: f32 = 179.0 * std::f32::consts::PI / 180.0;
+
+/// Whether triangle `t` is degenerate or a needle (see `MAX_FAN_ANGLE`).
+fn is_needle(b: &Builder, t: [u32; 3]) -> bool {
+    let q = t.map(|v| b.pos[v as usize]);
+    normal_of(b, t) == Vec3::ZERO
+        || crate::geometry::min_max_angle(q[0], q[1], q[2]).1 > MAX_FAN_ANGLE
 }
 
 /// The unit normal of triangle `t` over the builder's points (zero when degenerate).
@@ -389,6 +402,18 @@ mod tests {
         let (inserted, tris) = square_over(Vec3::new(0.7, 0.25, 0.05));
         assert_eq!(inserted, 1);
         assert_eq!(tris, vec![[0, 1, 4], [0, 2, 3], [0, 4, 2], [1, 2, 4]]);
+    }
+
+    #[test]
+    fn a_point_on_a_rim_edge_makes_no_needle() {
+        // Nearly on the rim edge 0–1 (a point of the scan line the edge joins): its fan would
+        // hold the needle (0, 1, 4), 179.998° at the point. The square stays as it was.
+        let (inserted, tris) = square_over(Vec3::new(0.5, 1e-5, 0.0));
+        assert_eq!(inserted, 0);
+        assert_eq!(tris, vec![[0, 1, 2], [0, 2, 3]]);
+        // A hundredth of the edge off it (177.7° at the point), it goes in.
+        let (inserted, _) = square_over(Vec3::new(0.5, 0.01, 0.0));
+        assert_eq!(inserted, 1);
     }
 
     #[test]

@@ -16,27 +16,9 @@ use std::f32::consts::TAU;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// xorshift64: the runs must be reproducible from the seed alone.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn unit(&mut self) -> f32 {
-        (self.next() >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn gaussian(&mut self) -> f32 {
-        let (a, b) = (self.unit().max(1e-7), self.unit());
-        (-2.0 * a.ln()).sqrt() * (TAU * b).cos()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+#[path = "../tests/common/xorshift.rs"]
+mod xorshift;
+use xorshift::{XorShift as Rng, sphere};
 
 type Cloud = Vec<[f32; 3]>;
 
@@ -72,16 +54,6 @@ fn load_real_clouds() -> Vec<Cloud> {
         );
     }
     clouds
-}
-
-fn sphere(r: &mut Rng, n: usize, centre: [f32; 3], radius: f32) -> Cloud {
-    (0..n)
-        .map(|_| {
-            let d = [r.gaussian(), r.gaussian(), r.gaussian()];
-            let len = d.iter().map(|x| x * x).sum::<f32>().sqrt().max(1e-6);
-            [0, 1, 2].map(|a| centre[a] + radius * d[a] / len)
-        })
-        .collect()
 }
 
 /// A box crop of a real cloud, thinned unevenly along x.

@@ -15,44 +15,12 @@
 
 mod common;
 
-/// The stress run's generator (xorshift64), exactly as it made the cloud of seed 1664.
-struct XorShift(u64);
-
-impl XorShift {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn unit(&mut self) -> f32 {
-        (self.next() >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn gaussian(&mut self) -> f32 {
-        let (a, b) = (self.unit().max(1e-7), self.unit());
-        (-2.0 * a.ln()).sqrt() * (std::f32::consts::TAU * b).cos()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
-fn sphere(r: &mut XorShift, n: usize, centre: [f32; 3], radius: f32) -> Vec<[f32; 3]> {
-    (0..n)
-        .map(|_| {
-            let (x, y, z) = (r.gaussian(), r.gaussian(), r.gaussian());
-            let l = (x * x + y * y + z * z).sqrt().max(1e-6);
-            [
-                centre[0] + radius * x / l,
-                centre[1] + radius * y / l,
-                centre[2] + radius * z / l,
-            ]
-        })
-        .collect()
-}
+use common::xorshift::{XorShift, sphere};
 
 #[test]
 fn interpenetrating_spheres_of_uneven_density_give_no_intersections() {
+    // Seed 1664 of the harness as it was then, which drew among 14 kinds (kind 4: the noisy
+    // spheres, whose recipe follows); today's `examples/stress.rs` draws among 15.
     let mut r = XorShift(1664u64.wrapping_mul(0x9E3779B97F4A7C15) | 1);
     assert_eq!(r.below(14), 4, "the stress run's cloud kind");
     let n = 2000 + r.below(20000);

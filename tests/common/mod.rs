@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests: cloud generators and the checks every mesh must pass.
 #![allow(dead_code)]
 
+pub mod xorshift;
+
 use lot::{PointStatus, Triangulation, topology};
 use std::f32::consts::TAU;
 use std::path::PathBuf;

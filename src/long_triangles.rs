@@ -87,6 +87,12 @@ impl Level {
     }
 }
 
+/// The cell keys from corner `a` to corner `b`, inclusive, x slowest.
+fn keys_between(a: [i32; 3], b: [i32; 3]) -> impl Iterator<Item = [i32; 3]> {
+    (a[0]..=b[0])
+        .flat_map(move |x| (a[1]..=b[1]).flat_map(move |y| (a[2]..=b[2]).map(move |z| [x, y, z])))
+}
+
 /// The index. Inactive (indexing nothing) until given the points' radii.
 #[derive(Default)]
 pub(crate) struct LongTriangles {
@@ -168,12 +174,8 @@ impl LongTriangles {
         }
         let grid = &mut self.levels[level];
         let (a, b, _) = grid.key_range(lo, hi);
-        for x in a[0]..=b[0] {
-            for y in a[1]..=b[1] {
-                for z in a[2]..=b[2] {
-                    grid.cells.entry([x, y, z]).or_default().push(t);
-                }
-            }
+        for key in keys_between(a, b) {
+            grid.cells.entry(key).or_default().push(t);
         }
     }
 
@@ -187,13 +189,9 @@ impl LongTriangles {
             }
             let (a, b, count) = grid.key_range(lo, hi);
             if count <= grid.cells.len() as i64 {
-                for x in a[0]..=b[0] {
-                    for y in a[1]..=b[1] {
-                        for z in a[2]..=b[2] {
-                            if let Some(list) = grid.cells.get(&[x, y, z]) {
-                                out.extend_from_slice(list);
-                            }
-                        }
+                for key in keys_between(a, b) {
+                    if let Some(list) = grid.cells.get(&key) {
+                        out.extend_from_slice(list);
                     }
                 }
             } else {

@@ -176,6 +176,18 @@ pub(crate) fn close_all(
 /// Beethoven 15 → 14; the bunny's five true holes and the half sphere's rim stay open.
 const LAST_CREASE_MIN_ANGLE_DEG: f32 = 10.0;
 
+/// How far the last try on a loop may fold (degrees): past the crease pass's 135°, to a ridge
+/// of 20°. The loops every filler leaves are most often where the surface turns sharper than
+/// the crease pass (the tip of a thin ear, a knife edge) or where the noise of two
+/// overlapping scans crumples it; either way each fill of the loop folds by 135–160° against
+/// some triangle beside it. Two sheets of a thin part face 180° apart and stay apart; the
+/// intersection and stacking guards still refuse a fill that lies over the mesh. Raw bunny
+/// scans 1414 → 1237 loops and 2356 → 2348 unused points, the triangles added there as near
+/// the bunny's truth as the others (median 0.08% of the diagonal); Beethoven 9 → 7 loops; the
+/// other shared clouds unchanged. Let fold over free points too (first, in place of the
+/// fillers that take such points in), the raw scans kept 960 loops but 2378 unused points.
+const RIDGE_FOLD_DEG: f32 = 160.0;
+
 /// Whether a hole's triangles may lie over free points (`Builder::covered_point`).
 #[derive(Clone, Copy, PartialEq)]
 enum Covering {
@@ -224,6 +236,7 @@ fn close_holes(
             || widen_and_fill(b, &lp, max_edges, covering)
             || unfold_and_fill(b, &lp, max_edges, covering)
             || repair_and_fill(b, &lp, max_edges, covering, rep)?
+            || (covering == Covering::Allowed && fold_across_a_ridge(b, &lp))
         {
             closed += 1;
         } else {
@@ -920,16 +933,64 @@ fn max_diagonal(b: &Builder, lp: &[u32]) -> f32 {
 /// reaches triangulations whose every first ear is a sliver (zig-zag loops with a reflex
 /// vertex, common where two parts of the front met).
 fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
+    // Per attempt: the fold the fill is searched under, the smallest angle it must keep, and
+    // the smallest angle from which its validation lets it fold as far as the crease pass (a
+    // fill within the hole folds may still cross a crease with good triangles).
+    let attempts = [
+        (MAX_HOLE_FOLD_DEG, 0.0, CREASE_MIN_ANGLE_DEG),
+        (CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG, CREASE_MIN_ANGLE_DEG),
+        (
+            CREASE_FOLD_DEG,
+            LAST_CREASE_MIN_ANGLE_DEG,
+            LAST_CREASE_MIN_ANGLE_DEG,
+        ),
+    ];
+    let tried = match covering {
+        Covering::Refused => 2,
+        Covering::Allowed => 3,
+    };
+    // Without the covering guard, a loop with no free point near it may then fold across a
+    // ridge: the fillers after this one have no point to take in there. A loop with free
+    // points near it leaves them to those fillers first and folds only as its last try.
+    triangulate_loop_under(b, lp, covering, &attempts[..tried])
+        || (covering == Covering::Allowed
+            && free_neighbours(b, lp).is_empty()
+            && fold_across_a_ridge(b, lp))
+}
+
+/// The last try on a loop, in the sweeps without the covering guard: its whole-loop
+/// triangulation may fold by up to `RIDGE_FOLD_DEG` against the mesh around it and within
+/// itself, with no triangle under `LAST_CREASE_MIN_ANGLE_DEG`.
+fn fold_across_a_ridge(b: &mut Builder, lp: &[u32]) -> bool {
+    let attempt = (
+        RIDGE_FOLD_DEG,
+        LAST_CREASE_MIN_ANGLE_DEG,
+        LAST_CREASE_MIN_ANGLE_DEG,
+    );
+    triangulate_loop_under(b, lp, Covering::Allowed, &[attempt])
+}
+
+/// `triangulate_loop_with` on the builder's scratch tables.
+fn triangulate_loop_under(
+    b: &mut Builder,
+    lp: &[u32],
+    covering: Covering,
+    attempts: &[(f32, f32, f32)],
+) -> bool {
     let mut scratch = std::mem::take(&mut b.fill_scratch);
-    let closed = triangulate_loop_with(b, lp, covering, &mut scratch);
+    let closed = triangulate_loop_with(b, lp, covering, attempts, &mut scratch);
     b.fill_scratch = scratch;
     closed
 }
 
+/// The first of `attempts` (fold searched under, smallest angle kept, smallest angle from
+/// which the validation folds as far as the crease pass) whose best fill is valid, added.
+/// An attempt searched beyond the crease pass's fold is validated at its own.
 fn triangulate_loop_with(
     b: &mut Builder,
     lp: &[u32],
     covering: Covering,
+    attempts: &[(f32, f32, f32)],
     scratch: &mut crate::loop_triangulation::FillScratch,
 ) -> bool {
     let n = lp.len();
@@ -946,23 +1007,7 @@ fn triangulate_loop_with(
                 .then(|| b.mesh.normals[b.mesh.front_tri[u as usize] as usize])
         })
         .collect();
-    // Per attempt: the fold the fill is searched under, the smallest angle it must keep, and the
-    // smallest angle from which its validation lets it fold as far as the crease pass (a fill
-    // within the hole folds may still cross a crease with good triangles).
-    let attempts = [
-        (MAX_HOLE_FOLD_DEG, 0.0, CREASE_MIN_ANGLE_DEG),
-        (CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG, CREASE_MIN_ANGLE_DEG),
-        (
-            CREASE_FOLD_DEG,
-            LAST_CREASE_MIN_ANGLE_DEG,
-            LAST_CREASE_MIN_ANGLE_DEG,
-        ),
-    ];
-    let tried = match covering {
-        Covering::Refused => 2,
-        Covering::Allowed => 3,
-    };
-    for &(fold_deg, min_angle_deg, shaped_at) in &attempts[..tried] {
+    for &(fold_deg, min_angle_deg, shaped_at) in attempts {
         let bounds = FillBounds {
             across: &across,
             cos_fold: fold_deg.to_radians().cos(),
@@ -977,8 +1022,11 @@ fn triangulate_loop_with(
             continue;
         };
         let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
-        let limits =
+        let mut limits =
             hole_limits(covering, lp).crease_folds_if_at_least(fill.smallest_angle, shaped_at);
+        if fold_deg > CREASE_FOLD_DEG {
+            limits.cos_fold = fold_deg.to_radians().cos();
+        }
         if b.patch_is_valid(&patch, limits) {
             b.add_patch(&patch);
             return true;
@@ -1193,6 +1241,61 @@ mod tests {
         // The ring's outer boundary is all that is open.
         assert_eq!(front_loops(&b).len(), 1);
         assert!(!front_loops(&b)[0].contains(&0));
+    }
+
+    /// A bicone over a hexagon (its apices `height` above and below the centre) with the two
+    /// faces on one equator edge taken out: a 4-edge loop round the ridge, the apices and that
+    /// edge's ends.
+    fn bicone_with_a_ridge_hole(height: f32) -> (TinyCloud, Vec<[u32; 3]>) {
+        let mut pos: Vec<Vec3> = (0..6)
+            .map(|i| {
+                let a = i as f32 * std::f32::consts::TAU / 6.0;
+                Vec3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect();
+        pos.push(Vec3::new(0.0, 0.0, height)); // 6, top
+        pos.push(Vec3::new(0.0, 0.0, -height)); // 7, bottom
+        let faces: Vec<[u32; 3]> = (0..6u32)
+            .flat_map(|i| [[i, (i + 1) % 6, 6], [(i + 1) % 6, i, 7]])
+            .collect();
+        (TinyCloud::new(&pos), faces)
+    }
+
+    /// The bicone's equator is a ridge: 0.2 high over a unit hexagon, its faces fold by 154°
+    /// there, beyond the crease pass's 135°, so no filler closes the loop round it, but the
+    /// last try folds across it and gives the bicone back; 0.08 high (170°, two sheets all
+    /// but face to face) it stays open.
+    #[test]
+    fn a_loop_round_a_sharp_ridge_closes_across_it_and_one_between_sheets_does_not() {
+        let mut cb = |_: Stage, _: f32| ControlFlow::Continue(());
+        let mut rep = Reporter::new(&mut cb);
+        for (height, closes) in [(0.2, true), (0.08, false)] {
+            let (cloud, faces) = bicone_with_a_ridge_hole(height);
+            let mut b = cloud.builder();
+            b.insert_grown(&faces[2..], &mut rep, 0.0).unwrap();
+            let loops = front_loops(&b);
+            assert_eq!(loops.len(), 1);
+            let lp = loops[0].clone();
+            assert_eq!(lp.len(), 4);
+            assert!(!triangulate_loop(&mut b, &lp, Covering::Refused));
+            assert_eq!(fold_across_a_ridge(&mut b, &lp), closes, "height {height}");
+            if closes {
+                assert!(front_loops(&b).is_empty());
+                let mut whole: Vec<[u32; 3]> = canonical_triangles(&b.mesh);
+                let mut expected: Vec<[u32; 3]> = faces.clone();
+                let canonical = |t: &[u32; 3]| {
+                    let r = (0..3).min_by_key(|&i| t[i]).unwrap();
+                    [t[r], t[(r + 1) % 3], t[(r + 2) % 3]]
+                };
+                whole = whole.iter().map(canonical).collect();
+                expected = expected.iter().map(canonical).collect();
+                whole.sort_unstable();
+                expected.sort_unstable();
+                assert_eq!(whole, expected);
+            } else {
+                assert_eq!(front_loops(&b), vec![lp]);
+            }
+        }
     }
 
     /// The unit grid of `the_loop_filler_closes_over_a_free_point_only_when_allowed` without

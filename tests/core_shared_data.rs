@@ -164,8 +164,10 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // loops and 99.43% used before that test read the mesh's side over the neighbourhood
     // rather than at the triangle's corners; 1415 loops, 2206 unused and 20 components before
     // the layer split also read two height groups whose means stand 8 pooled deviations apart
-    // as two layers, which leaves three more patches of 10-39 triangles on a second layer).
-    assert!(report.boundary_loops <= 1415, "{report:?}");
+    // as two layers, which leaves three more patches of 10-39 triangles on a second layer;
+    // 1414 loops and 2356 unused before the loops every filler left were let fold across a
+    // ridge of 20°).
+    assert!(report.boundary_loops <= 1237, "{report:?}");
     assert!(
         mesh.summary.unused_points <= 3428,
         "{} points unused",

@@ -14,8 +14,8 @@
 //! leave a sliver — and the fan from the point to the cavity's rim replaces them (for a point
 //! just over one triangle: one triangle → three; over an edge: two → four; over a bevel: the
 //! bevel → the corner). The fan passes the growth's checks but the free sectors (topology,
-//! folds, exact intersections; see `fan_limits`); it may fold as far as the crease pass lets
-//! the growth, whatever its triangles' shape. The cavity
+//! folds, exact intersections; see `fan_limits`); it may fold across a ridge of 20°
+//! (`rules::RIDGE_FOLD_DEG`), whatever its triangles' shape. The cavity
 //! must be a disk that frees no vertex, and only points whose neighbour list holds every
 //! corner of it are taken, so no edge joins two layers the layer split separated.
 //!
@@ -287,7 +287,7 @@ fn fan_over(b: &Builder, old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
         .collect()
 }
 
-/// The checks a fan passes: the crease pass's fold, whatever the fan's triangles' shape; no
+/// The checks a fan passes: folds up to a ridge's, whatever the fan's triangles' shape; no
 /// point guard (the fan covers what the cavity did); every new edge joins `p` to a neighbour
 /// of it (see `cavity`), within its reach. A point that a noisy or overlapping scan puts a
 /// fraction of a spacing off the mesh stands steeply over it, and its fan folds 60–135°
@@ -296,7 +296,13 @@ fn fan_over(b: &Builder, old: &[[u32; 3]], p: u32) -> Vec<[u32; 3]> {
 /// when fans without a sliver could fold as far as the crease pass); slivers kept to 60° still
 /// left 2499 out, 1803 without that (99.31% → 99.50% used; slivers 2.20% → 2.34%, which the
 /// flips after this step work on; Hausdorff 0.98% either way; a noisy double-layer sphere
-/// 99.39% → 99.63% used). No free-sector test at the rim: the
+/// 99.39% → 99.63% used). Up to the crease pass's 135° only, the raw scans kept 2348 points
+/// out (99.35% used): half of those points stand so steeply over the mesh, one or two
+/// spacings off it in a second scan layer, that their fans fold 135–180°. To a 20° ridge
+/// (160°): 1592 (99.56%), loops 1237 → 1218, slivers 2.217% → 2.226%, Hausdorff 0.98% either
+/// way, the triangles added as near the bunny's truth as the others (median 0.076% of the
+/// diagonal against 0.068%), the mean normal deviation from the truth's 25.9° → 26.1°;
+/// Beethoven 7 → 6 loops, 2 points more used. No free-sector test at the rim: the
 /// sectors are measured around the rim vertices' mean normals, which a bevel under a knife
 /// edge tilts so far that a fan lying flat on the two faces falls outside them (a 60° prism
 /// edge kept ~40 of its points out); the fan covers the cavity's own footprint, whose rim it
@@ -315,6 +321,7 @@ fn fan_limits(b: &Builder) -> PatchLimits {
         corners_in_sectors: false,
     }
     .crease_folds()
+    .folding_up_to(crate::rules::RIDGE_FOLD_DEG)
 }
 
 /// The half-edges of `tris` whose twin is not among them: the rim of the cavity, each in the
@@ -459,6 +466,38 @@ mod tests {
         let (inserted, tris) = square_over(Vec3::new(0.05, 0.02, 0.1));
         assert_eq!(inserted, 1);
         assert_eq!(tris, vec![[0, 1, 4], [0, 4, 3], [1, 2, 4], [2, 3, 4]]);
+    }
+
+    /// A pit: a 3 × 3 grid of unit squares whose outer ring stands 4 above the centre square,
+    /// so that the triangles round that square rise at 76°.
+    fn pit_over(free: Vec3) -> (usize, Vec<[u32; 3]>) {
+        let mut pos: Vec<Vec3> = (0..16)
+            .map(|i| {
+                let (x, y) = ((i % 4) as f32, (i / 4) as f32);
+                let inner = (1.0..=2.0).contains(&x) && (1.0..=2.0).contains(&y);
+                Vec3::new(x, y, if inner { 0.0 } else { 4.0 })
+            })
+            .collect();
+        pos.push(free);
+        let tris: Vec<[u32; 3]> = (0..9u32)
+            .flat_map(|s| {
+                let a = (s / 3) * 4 + s % 3;
+                [[a, a + 1, a + 5], [a, a + 5, a + 4]]
+            })
+            .collect();
+        insert_into(&pos, &tris, |inserted, mesh| {
+            (inserted, canonical_triangles(mesh))
+        })
+    }
+
+    #[test]
+    fn a_point_standing_in_a_pit_goes_in_folded_past_the_crease_pass() {
+        // One above the pit's floor, under the walls' lowest triangles too: any fan from it
+        // folds past the crease pass's 135° against the walls (a fan over the floor alone:
+        // 139°), and at 135° it stayed out.
+        let (inserted, tris) = pit_over(Vec3::new(1.5, 1.5, 1.0));
+        assert_eq!(inserted, 1);
+        assert!(tris.iter().any(|t| t.contains(&16)), "{tris:?}");
     }
 
     #[test]

@@ -116,6 +116,14 @@ impl PatchLimits {
         }
     }
 
+    /// These limits, folding up to `degrees` (or as far as they already do, if farther).
+    pub(crate) fn folding_up_to(self, degrees: f32) -> PatchLimits {
+        PatchLimits {
+            cos_fold: self.cos_fold.min(degrees.to_radians().cos()),
+            ..self
+        }
+    }
+
     /// These limits, folding as far as the crease pass lets the growth (or as far as they
     /// already do, if farther).
     pub(crate) fn crease_folds(self) -> PatchLimits {

@@ -25,7 +25,7 @@ use crate::geometry::{min_max_angle, smallest_angle};
 use crate::loop_triangulation::{FillBounds, best_triangulation_with};
 use crate::mesh::NONE;
 use crate::progress::{Reporter, Stage};
-use crate::rules::{CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG};
+use crate::rules::{CREASE_FOLD_DEG, CREASE_MIN_ANGLE_DEG, RIDGE_FOLD_DEG};
 use glam::{Vec2, Vec3};
 
 const MAX_HOLE_ANGLE_DEG: f32 = 150.0;
@@ -175,18 +175,6 @@ pub(crate) fn close_all(
 /// adds no triangle under it. Raw bunny scans 3866 → 3315 loops, horse 9 → 8, oni 8 → 6,
 /// Beethoven 15 → 14; the bunny's five true holes and the half sphere's rim stay open.
 const LAST_CREASE_MIN_ANGLE_DEG: f32 = 10.0;
-
-/// How far the last try on a loop may fold (degrees): past the crease pass's 135°, to a ridge
-/// of 20°. The loops every filler leaves are most often where the surface turns sharper than
-/// the crease pass (the tip of a thin ear, a knife edge) or where the noise of two
-/// overlapping scans crumples it; either way each fill of the loop folds by 135–160° against
-/// some triangle beside it. Two sheets of a thin part face 180° apart and stay apart; the
-/// intersection and stacking guards still refuse a fill that lies over the mesh. Raw bunny
-/// scans 1414 → 1237 loops and 2356 → 2348 unused points, the triangles added there as near
-/// the bunny's truth as the others (median 0.08% of the diagonal); Beethoven 9 → 7 loops; the
-/// other shared clouds unchanged. Let fold over free points too (first, in place of the
-/// fillers that take such points in), the raw scans kept 960 loops but 2378 unused points.
-const RIDGE_FOLD_DEG: f32 = 160.0;
 
 /// Whether a hole's triangles may lie over free points (`Builder::covered_point`).
 #[derive(Clone, Copy, PartialEq)]
@@ -960,7 +948,12 @@ fn triangulate_loop(b: &mut Builder, lp: &[u32], covering: Covering) -> bool {
 
 /// The last try on a loop, in the sweeps without the covering guard: its whole-loop
 /// triangulation may fold by up to `RIDGE_FOLD_DEG` against the mesh around it and within
-/// itself, with no triangle under `LAST_CREASE_MIN_ANGLE_DEG`.
+/// itself, with no triangle under `LAST_CREASE_MIN_ANGLE_DEG`; the intersection and stacking
+/// guards still refuse a fill that lies over the mesh. Raw bunny scans 1414 → 1237 loops and
+/// 2356 → 2348 unused points, the triangles added there as near the bunny's truth as the
+/// others (median 0.08% of the diagonal); Beethoven 9 → 7 loops; the other shared clouds
+/// unchanged. Let fold over free points too (first, in place of the fillers that take such
+/// points in), the raw scans kept 960 loops but 2378 unused points.
 fn fold_across_a_ridge(b: &mut Builder, lp: &[u32]) -> bool {
     let attempt = (
         RIDGE_FOLD_DEG,
@@ -985,7 +978,7 @@ fn triangulate_loop_under(
 
 /// The first of `attempts` (fold searched under, smallest angle kept, smallest angle from
 /// which the validation folds as far as the crease pass) whose best fill is valid, added.
-/// An attempt searched beyond the crease pass's fold is validated at its own.
+/// Each is validated folding as far as it was searched, or as the crease pass if shaped so.
 fn triangulate_loop_with(
     b: &mut Builder,
     lp: &[u32],
@@ -1022,11 +1015,9 @@ fn triangulate_loop_with(
             continue;
         };
         let patch: Vec<[u32; 3]> = fill.triangles.iter().map(|t| t.map(|i| lp[i])).collect();
-        let mut limits =
-            hole_limits(covering, lp).crease_folds_if_at_least(fill.smallest_angle, shaped_at);
-        if fold_deg > CREASE_FOLD_DEG {
-            limits.cos_fold = fold_deg.to_radians().cos();
-        }
+        let limits = hole_limits(covering, lp)
+            .crease_folds_if_at_least(fill.smallest_angle, shaped_at)
+            .folding_up_to(fold_deg);
         if b.patch_is_valid(&patch, limits) {
             b.add_patch(&patch);
             return true;

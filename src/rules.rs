@@ -62,6 +62,14 @@ pub(crate) const CREASE_FOLD_DEG: f32 = 135.0;
 /// Smallest angle of a triangle accepted across a crease (degrees).
 pub(crate) const CREASE_MIN_ANGLE_DEG: f32 = 25.0;
 
+/// Largest fold (degrees) of the two late repairs that no candidate choice stands behind: a
+/// hole's last try (`holes::fold_across_a_ridge`) and the fan of a point left under the mesh
+/// (`covered`). Past the crease pass's 135°, to a ridge of 20°: where the loops and points
+/// they take are, the surface turns sharper than the crease pass (an ear's tip, a knife edge)
+/// or the noise of overlapping scans crumples it, and each fill folds by 135–160° against
+/// some triangle beside it. Two sheets of a thin part face 180° apart and stay apart.
+pub(crate) const RIDGE_FOLD_DEG: f32 = 160.0;
+
 /// Largest fold (degrees) of a stretched move: a candidate of the relaxed pass farther from the
 /// edge than twice the paper's k2 edge lengths. Such a move stands on an edge far shorter than
 /// the spacing around it, as between the rows of an anisotropic sampling, which lie flat on

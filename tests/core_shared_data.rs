@@ -166,14 +166,15 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // the layer split also read two height groups whose means stand 8 pooled deviations apart
     // as two layers, which leaves three more patches of 10-39 triangles on a second layer;
     // 1414 loops and 2356 unused before the loops every filler left were let fold across a
-    // ridge of 20°).
-    assert!(report.boundary_loops <= 1237, "{report:?}");
+    // ridge of 20°, 1237 and 2348 before the fans of points under the mesh were: issue 7's
+    // 99.5% of the points used is met since).
+    assert!(report.boundary_loops <= 1218, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 3428,
+        mesh.summary.unused_points <= 1592,
         "{} points unused",
         mesh.summary.unused_points
     );
-    assert!(used_share(&mesh) >= 0.99, "{:.4} used", used_share(&mesh));
+    assert!(used_share(&mesh) >= 0.995, "{:.4} used", used_share(&mesh));
     assert!(report.components <= 23, "{report:?}");
 }
 

@@ -320,7 +320,6 @@ fn fan_limits(b: &Builder) -> PatchLimits {
         edge_reach: f32::INFINITY,
         corners_in_sectors: false,
     }
-    .crease_folds()
     .folding_up_to(crate::rules::RIDGE_FOLD_DEG)
 }
 

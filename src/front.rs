@@ -127,12 +127,7 @@ impl PatchLimits {
     /// These limits, folding as far as the crease pass lets the growth (or as far as they
     /// already do, if farther).
     pub(crate) fn crease_folds(self) -> PatchLimits {
-        PatchLimits {
-            cos_fold: self
-                .cos_fold
-                .min(crate::rules::CREASE_FOLD_DEG.to_radians().cos()),
-            ..self
-        }
+        self.folding_up_to(crate::rules::CREASE_FOLD_DEG)
     }
 }
 

@@ -1272,17 +1272,12 @@ mod tests {
             assert_eq!(fold_across_a_ridge(&mut b, &lp), closes, "height {height}");
             if closes {
                 assert!(front_loops(&b).is_empty());
-                let mut whole: Vec<[u32; 3]> = canonical_triangles(&b.mesh);
-                let mut expected: Vec<[u32; 3]> = faces.clone();
-                let canonical = |t: &[u32; 3]| {
-                    let r = (0..3).min_by_key(|&i| t[i]).unwrap();
-                    [t[r], t[(r + 1) % 3], t[(r + 2) % 3]]
-                };
-                whole = whole.iter().map(canonical).collect();
-                expected = expected.iter().map(canonical).collect();
-                whole.sort_unstable();
-                expected.sort_unstable();
-                assert_eq!(whole, expected);
+                let mut whole = cloud.builder();
+                whole.insert_grown(&faces, &mut rep, 0.0).unwrap();
+                assert_eq!(
+                    canonical_triangles(&b.mesh),
+                    canonical_triangles(&whole.mesh)
+                );
             } else {
                 assert_eq!(front_loops(&b), vec![lp]);
             }

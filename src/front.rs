@@ -215,6 +215,15 @@ pub(crate) struct Builder<'a> {
     /// The pairs the layer split put on two layers, and the cloud index of this builder's
     /// point 0 (a tile's builder numbers its points from the tile's start).
     separated: Option<(&'a crate::layers::Separated, u32)>,
+    /// Triangles no patch may make again in their orientation: those of islands taken out for
+    /// facing the wrong way (see `islands`), each from its least corner.
+    banned: std::collections::HashSet<[u32; 3]>,
+}
+
+/// Triangle `t` rotated so that its least corner comes first (its orientation kept).
+fn least_corner_first(t: [u32; 3]) -> [u32; 3] {
+    let i = (0..3).min_by_key(|&i| t[i]).unwrap_or(0);
+    [t[i], t[(i + 1) % 3], t[(i + 2) % 3]]
 }
 
 /// What a growth move adds: the triangle on the front edge, and for a glue the ear beside it.
@@ -279,6 +288,7 @@ impl<'a> Builder<'a> {
             around_stamp: 0,
             around: Vec::new(),
             separated: None,
+            banned: Default::default(),
         }
     }
 
@@ -286,6 +296,26 @@ impl<'a> Builder<'a> {
     /// the cloud's point `first + i`.
     pub(crate) fn keep_apart(&mut self, separated: &'a crate::layers::Separated, first: u32) {
         self.separated = (separated.len() > 0).then_some((separated, first));
+    }
+
+    /// Bans triangles from being made again in their orientation (see `banned`).
+    pub(crate) fn ban_triangles(&mut self, tris: &[[u32; 3]]) {
+        self.banned
+            .extend(tris.iter().map(|&t| least_corner_first(t)));
+    }
+
+    /// Lifts the ban of `ban_triangles` (the island was put back).
+    pub(crate) fn unban_triangles(&mut self, tris: &[[u32; 3]]) {
+        for &t in tris {
+            self.banned.remove(&least_corner_first(t));
+        }
+    }
+
+    fn makes_a_banned_triangle(&self, patch: &[[u32; 3]]) -> bool {
+        !self.banned.is_empty()
+            && patch
+                .iter()
+                .any(|&t| self.banned.contains(&least_corner_first(t)))
     }
 
     /// Whether an edge of the patch joins two points the layer split put on two layers (see
@@ -315,7 +345,8 @@ impl<'a> Builder<'a> {
         self.covered_refusal = NONE;
         let mut scratch = std::mem::take(&mut self.patch_scratch);
         let fits = self.mesh.check_patch_with(patch, &mut scratch)
-            && !(limits.keep_layers_apart && self.joins_layers(patch));
+            && !(limits.keep_layers_apart && self.joins_layers(patch))
+            && !self.makes_a_banned_triangle(patch);
         let shaped = fits
             && (!limits.edge_reach.is_finite()
                 || self.edges_within_reach(patch, limits.edge_reach))

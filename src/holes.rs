@@ -659,7 +659,7 @@ fn unfold_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize, covering: Cove
     );
     cavity.sort_unstable();
     cavity.dedup();
-    if !close_cavity_fans(b, &mut cavity) {
+    if !close_cavity_fans(b, &mut cavity, MAX_FOLD_TRIANGLES) {
         return false;
     }
     let touched = b.mesh.touched_by(&cavity, &[]);
@@ -711,8 +711,8 @@ fn unfold_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize, covering: Cove
 
 /// Grows `cavity` until taking it out leaves every vertex with at most one fan: of a vertex
 /// that would keep two or more pieces, all but the biggest join the cavity. False when the
-/// cavity outgrows a fold.
-fn close_cavity_fans(b: &Builder, cavity: &mut Vec<u32>) -> bool {
+/// cavity outgrows `limit` triangles.
+pub(crate) fn close_cavity_fans(b: &Builder, cavity: &mut Vec<u32>, limit: usize) -> bool {
     loop {
         let mut grown = false;
         for v in b.mesh.touched_by(cavity, &[]) {
@@ -725,7 +725,7 @@ fn close_cavity_fans(b: &Builder, cavity: &mut Vec<u32>) -> bool {
         }
         cavity.sort_unstable();
         cavity.dedup();
-        if cavity.len() > MAX_FOLD_TRIANGLES {
+        if cavity.len() > limit {
             return false;
         }
         if !grown {

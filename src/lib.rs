@@ -26,6 +26,7 @@ mod front;
 mod geometry;
 mod grid;
 mod holes;
+mod islands;
 mod knn;
 mod layers;
 mod long_triangles;

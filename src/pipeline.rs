@@ -244,6 +244,8 @@ fn run_stages(
     clock.lap(Stage::Growth);
 
     rep.force(Stage::Holes, 0.0)?;
+    // Islands the front grew wrong side out are regrown before any hole is filled.
+    crate::islands::turn_islands_over(&mut b, &mut rep)?;
     let holes_closed = holes::close_all(&mut b, params.max_hole_edges, &mut rep)?;
     // A point put in can leave a neighbour it was in the way of standing over the mesh.
     for _ in 0..COVERED_PASSES {

@@ -104,11 +104,12 @@ fn every_shared_cloud_is_manifold_oriented_and_free_of_intersections() {
 /// quadrilateral holes let their diagonals reach past the fillers' bound, igea 1M to 1; the
 /// relaxed pass's stretched moves along rows, igea 1M to 0 loops; the flat ends of parts capped,
 /// the horse's three hoof soles, to 5 loops; the folds next to a hole taken out with it, igea
-/// to 0 loops and 1 unused): more is a regression.
+/// to 0 loops and 1 unused; islands grown wrong side out taken out and regrown, the horse to 4
+/// loops and 3 unused): more is a regression.
 #[test]
 fn closed_models_keep_no_more_loops_than_measured() {
     for (name, at_most, unused_at_most) in [
-        ("horse_48485", 5, 8),
+        ("horse_48485", 4, 3),
         ("igea_134345", 0, 1),
         ("igea_1M_sampled", 0, 14),
         // The truth's own five, the holes in its base (one point more unused since the growth
@@ -167,10 +168,11 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // as two layers, which leaves three more patches of 10-39 triangles on a second layer;
     // 1414 loops and 2356 unused before the loops every filler left were let fold across a
     // ridge of 20°, 1237 and 2348 before the fans of points under the mesh were: issue 7's
-    // 99.5% of the points used is met since).
-    assert!(report.boundary_loops <= 1218, "{report:?}");
+    // 99.5% of the points used is met since; 1218 and 1592 before the islands grown wrong side
+    // out were regrown).
+    assert!(report.boundary_loops <= 1215, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 1592,
+        mesh.summary.unused_points <= 1590,
         "{} points unused",
         mesh.summary.unused_points
     );

@@ -67,7 +67,7 @@ pub(crate) fn front_loops(b: &Builder) -> Vec<Vec<u32>> {
 }
 
 /// Components of at most this many triangles are specks (see `dissolve_specks`).
-const SPECK_TRIANGLES: usize = 2;
+pub(crate) const SPECK_TRIANGLES: usize = 2;
 
 /// Removes the specks, components of one or two triangles, and regrows the front into the
 /// points they held. A speck is almost always a seed that started inside a hole the fronts

@@ -102,9 +102,10 @@ fn take_islands_out(
     Ok(removed)
 }
 
-/// Takes `island` out and regrows its points from the fronts around; keeps the result only
-/// if it leaves fewer points open (on the front or out of the mesh) round loop `lp` than
-/// before, and puts the island back otherwise.
+/// Takes `island` out and regrows its points from the fronts around, and again the island the
+/// regrowth leaves if it turns over once more (up to `ROUNDS` in all); keeps the result only if
+/// it leaves fewer points open (on the front or out of the mesh) round loop `lp` than before,
+/// cuts no piece off and leaves no island, and puts everything back otherwise.
 fn regrow(
     b: &mut Builder,
     lp: &[u32],
@@ -115,37 +116,55 @@ fn regrow(
     if !crate::holes::close_cavity_fans(b, &mut cavity, 2 * limit) {
         return Ok(false);
     }
-    let touched = b.mesh.touched_by(&cavity, &[]);
-    let mut around: Vec<u32> = touched.iter().chain(lp).copied().collect();
+    let mut around: Vec<u32> = b.mesh.touched_by(&cavity, &[]);
+    around.extend_from_slice(lp);
     around.sort_unstable();
     around.dedup();
     let open =
         |b: &Builder, v: u32| b.mesh.on_front(v) || (b.alive[v as usize] && !b.mesh.in_mesh(v));
     let before = around.iter().filter(|&&v| open(b, v)).count();
-    let island: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
     let first = b.mesh.tris.len() as u32;
     b.mesh.start_journal();
-    b.ban_triangles(&island);
-    b.mesh.unlink_triangles(&cavity);
-    b.mesh.link_triangles(&[], b.pos, &touched);
-    let nbrs = b.nbrs;
-    let freed: Vec<u32> = touched
-        .iter()
-        .copied()
-        .filter(|&v| !b.mesh.in_mesh(v))
-        .collect();
-    for &p in &freed {
-        for &x in nbrs.of(p) {
-            if b.mesh.on_front(x) {
-                b.enqueue(x);
+    let mut banned: Vec<[u32; 3]> = Vec::new();
+    let mut rims: Vec<u32> = Vec::new();
+    let mut next = Some(cavity);
+    let mut made: Vec<u32> = Vec::new();
+    for _ in 0..ROUNDS {
+        let Some(cavity) = next.take() else {
+            break;
+        };
+        let touched = b.mesh.touched_by(&cavity, &[]);
+        let island: Vec<[u32; 3]> = cavity.iter().map(|&t| b.mesh.tris[t as usize]).collect();
+        b.ban_triangles(&island);
+        banned.extend(island);
+        b.mesh.unlink_triangles(&cavity);
+        b.mesh.link_triangles(&[], b.pos, &touched);
+        let nbrs = b.nbrs;
+        let freed: Vec<u32> = touched
+            .iter()
+            .copied()
+            .filter(|&v| !b.mesh.in_mesh(v))
+            .collect();
+        for &p in &freed {
+            for &x in nbrs.of(p) {
+                if b.mesh.on_front(x) {
+                    b.enqueue(x);
+                }
             }
         }
+        rims.extend(touched);
+        b.grow_all_passes(rep, b.pos.len())?;
+        made = (first..b.mesh.tris.len() as u32)
+            .filter(|&t| b.mesh.tris[t as usize][0] != NONE)
+            .collect();
+        next = island_left(b, &around, &made, limit);
+        if let Some(c) = &mut next
+            && (c.is_empty() || !crate::holes::close_cavity_fans(b, c, 2 * limit))
+        {
+            break;
+        }
     }
-    b.grow_all_passes(rep, b.pos.len())?;
     let taken_out = b.mesh.take_journal();
-    let made: Vec<u32> = (first..b.mesh.tris.len() as u32)
-        .filter(|&t| b.mesh.tris[t as usize][0] != NONE)
-        .collect();
     // The front the regrowth left where it reached beyond the island's rim counts too.
     let beyond = b
         .mesh
@@ -154,7 +173,7 @@ fn regrow(
         .filter(|v| around.binary_search(v).is_err() && b.mesh.on_front(*v))
         .count();
     let after = around.iter().filter(|&&v| open(b, v)).count() + beyond;
-    if after < before && !cuts_off_a_piece(b, &touched) {
+    if after < before && next.is_none() && !cuts_off_a_piece(b, &rims) {
         return Ok(true);
     }
     let older: Vec<[u32; 3]> = taken_out
@@ -165,8 +184,37 @@ fn regrow(
     let corners = b.mesh.touched_by(&made, &older);
     b.mesh.unlink_triangles(&made);
     b.mesh.link_triangles(&older, b.pos, &corners);
-    b.unban_triangles(&island);
+    b.unban_triangles(&banned);
     Ok(false)
+}
+
+/// The island a regrowth left, if a loop through the vertices of `around` or of the triangles
+/// `made` has banks facing each other: the front turned over again (a neighbouring candidate
+/// of the banned triangle's edge standing sideways as well).
+fn island_left(b: &Builder, around: &[u32], made: &[u32], limit: usize) -> Option<Vec<u32>> {
+    let mut seen: HashSet<u32> = HashSet::new();
+    let corners = made.iter().flat_map(|&t| b.mesh.tris[t as usize]);
+    for v in around.iter().copied().chain(corners) {
+        if !b.mesh.on_front(v) || seen.contains(&v) {
+            continue;
+        }
+        let mut lp = vec![v];
+        seen.insert(v);
+        let mut x = b.mesh.next[v as usize];
+        while x != v && x != NONE {
+            seen.insert(x);
+            lp.push(x);
+            x = b.mesh.next[x as usize];
+        }
+        if lp.len() < MIN_LOOP_EDGES {
+            continue;
+        }
+        if let Some((bank, other)) = opposed_banks(b, &lp) {
+            // One the regrowth cannot take out is left as it is, which fails the trial.
+            return Some(smaller_side(b, bank, other, limit).unwrap_or_default());
+        }
+    }
+    None
 }
 
 /// A piece this small, cut off from the mesh by taking an island out, would stay a speck of
@@ -174,7 +222,9 @@ fn regrow(
 const MAX_PIECE_TRIANGLES: usize = 64;
 
 /// Whether a vertex of `rim` lies on a piece of mesh of fewer than `MAX_PIECE_TRIANGLES`
-/// triangles: a piece that hung on the island, cut off from the mesh by its removal.
+/// triangles: a piece that hung on the island, cut off from the mesh by its removal. A piece
+/// of one or two triangles does not count: it is a speck the hole stage dissolves and regrows
+/// (`holes::dissolve_specks`).
 fn cuts_off_a_piece(b: &Builder, rim: &[u32]) -> bool {
     rim.iter().any(|&v| {
         if !b.mesh.in_mesh(v) {
@@ -198,7 +248,7 @@ fn cuts_off_a_piece(b: &Builder, rim: &[u32]) -> bool {
                 }
             }
         }
-        true
+        seen.len() > crate::holes::SPECK_TRIANGLES
     })
 }
 

@@ -170,9 +170,9 @@ fn raw_scans_without_denoising_stay_clean_with_no_more_loops_than_measured() {
     // ridge of 20°, 1237 and 2348 before the fans of points under the mesh were: issue 7's
     // 99.5% of the points used is met since; 1218 and 1592 before the islands grown wrong side
     // out were regrown).
-    assert!(report.boundary_loops <= 1215, "{report:?}");
+    assert!(report.boundary_loops <= 1213, "{report:?}");
     assert!(
-        mesh.summary.unused_points <= 1590,
+        mesh.summary.unused_points <= 1588,
         "{} points unused",
         mesh.summary.unused_points
     );

@@ -694,17 +694,7 @@ fn unfold_and_fill(b: &mut Builder, lp: &[u32], max_edges: usize, covering: Cove
     }
     let taken_out = b.mesh.take_journal();
     if !closed {
-        let made: Vec<u32> = (first..b.mesh.tris.len() as u32)
-            .filter(|&t| b.mesh.tris[t as usize][0] != NONE)
-            .collect();
-        let older: Vec<[u32; 3]> = taken_out
-            .iter()
-            .filter(|&&(t, _)| t < first)
-            .map(|&(_, tri)| tri)
-            .collect();
-        let around = b.mesh.touched_by(&made, &older);
-        b.mesh.unlink_triangles(&made);
-        b.mesh.link_triangles(&older, b.pos, &around);
+        b.mesh.undo_since(first, &taken_out, b.pos);
     }
     closed
 }

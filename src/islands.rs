@@ -154,9 +154,7 @@ fn regrow(
         }
         rims.extend(touched);
         b.grow_all_passes(rep, b.pos.len())?;
-        made = (first..b.mesh.tris.len() as u32)
-            .filter(|&t| b.mesh.tris[t as usize][0] != NONE)
-            .collect();
+        made = b.mesh.live_since(first);
         next = island_left(b, &around, &made, limit);
         if let Some(c) = &mut next
             && (c.is_empty() || !crate::holes::close_cavity_fans(b, c, 2 * limit))
@@ -176,14 +174,7 @@ fn regrow(
     if after < before && next.is_none() && !cuts_off_a_piece(b, &rims) {
         return Ok(true);
     }
-    let older: Vec<[u32; 3]> = taken_out
-        .iter()
-        .filter(|&&(t, _)| t < first)
-        .map(|&(_, tri)| tri)
-        .collect();
-    let corners = b.mesh.touched_by(&made, &older);
-    b.mesh.unlink_triangles(&made);
-    b.mesh.link_triangles(&older, b.pos, &corners);
+    b.mesh.undo_since(first, &taken_out, b.pos);
     b.unban_triangles(&banned);
     Ok(false)
 }

@@ -405,6 +405,34 @@ impl Mesh {
         self.tris[t as usize] = [NONE; 3];
     }
 
+    /// The triangles made since slot `first` and still in the mesh.
+    pub(crate) fn live_since(&self, first: u32) -> Vec<u32> {
+        (first..self.tris.len() as u32)
+            .filter(|&t| self.tris[t as usize][0] != NONE)
+            .collect()
+    }
+
+    /// Undoes a change of many steps begun when the mesh had `first` triangle slots, with the
+    /// journal `taken_out` kept since: takes out every triangle made since and puts back every
+    /// older one taken out (a step that put triangles back made them new ones, so the older
+    /// ones are all that was there before).
+    pub(crate) fn undo_since(
+        &mut self,
+        first: u32,
+        taken_out: &[(u32, [u32; 3])],
+        positions: &[Vec3],
+    ) {
+        let made = self.live_since(first);
+        let older: Vec<[u32; 3]> = taken_out
+            .iter()
+            .filter(|&&(t, _)| t < first)
+            .map(|&(_, tri)| tri)
+            .collect();
+        let around = self.touched_by(&made, &older);
+        self.unlink_triangles(&made);
+        self.link_triangles(&older, positions, &around);
+    }
+
     /// The triangles that were not removed.
     pub(crate) fn live_triangles(&self) -> Vec<[u32; 3]> {
         self.tris.iter().copied().filter(|t| t[0] != NONE).collect()

@@ -46,8 +46,10 @@ const COS_SMOOTH: f32 = 0.5;
 const FIRST_LIMIT: usize = 64;
 /// The island must have at most half the triangles of the region behind the other bank.
 const MAX_ISLAND_SHARE: usize = 2;
-/// Rounds of taking islands out and regrowing (a regrowth can leave one of its own where the
-/// banned triangles pushed the front to a neighbouring candidate that turns over as well).
+/// Rounds over the loops (a loop the regrowth of an island beside it changed is passed over
+/// in its round), and steps within one island's trial (a regrowth can leave an island of its
+/// own where the banned triangles pushed the front to a neighbouring candidate that turns over
+/// as well: the pipe of the round-part battery).
 const ROUNDS: usize = 3;
 
 /// Takes out the islands grown wrong side out and regrows their points; returns how many

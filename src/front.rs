@@ -1411,10 +1411,7 @@ pub(crate) fn canonical_triangles(mesh: &Mesh) -> Vec<[u32; 3]> {
     let mut tris: Vec<[u32; 3]> = mesh
         .live_triangles()
         .into_iter()
-        .map(|t| {
-            let i = (0..3).min_by_key(|&i| t[i]).unwrap();
-            [t[i], t[(i + 1) % 3], t[(i + 2) % 3]]
-        })
+        .map(least_corner_first)
         .collect();
     tris.sort_unstable();
     tris

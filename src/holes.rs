@@ -780,7 +780,7 @@ fn cavity_loop(b: &Builder, touched: &[u32], max_edges: usize) -> Option<Vec<u32
 
 /// The front loop through front vertex `v`, from `v` in front order; `None` if it has more
 /// than `max_edges` edges.
-fn loop_through(b: &Builder, v: u32, max_edges: usize) -> Option<Vec<u32>> {
+pub(crate) fn loop_through(b: &Builder, v: u32, max_edges: usize) -> Option<Vec<u32>> {
     let mut lp = vec![v];
     let mut x = b.mesh.next[v as usize];
     while x != v {

@@ -191,14 +191,10 @@ fn island_left(b: &Builder, around: &[u32], made: &[u32], limit: usize) -> Optio
         if !b.mesh.on_front(v) || seen.contains(&v) {
             continue;
         }
-        let mut lp = vec![v];
-        seen.insert(v);
-        let mut x = b.mesh.next[v as usize];
-        while x != v && x != NONE {
-            seen.insert(x);
-            lp.push(x);
-            x = b.mesh.next[x as usize];
-        }
+        let Some(lp) = crate::holes::loop_through(b, v, usize::MAX) else {
+            continue;
+        };
+        seen.extend(lp.iter().copied());
         if lp.len() < MIN_LOOP_EDGES {
             continue;
         }

@@ -20,14 +20,14 @@
 //! 3.0% → 2.3%, the raw bunny scans 2.9% → 2.2%, with the same Hausdorff distance and normals
 //! as close to the truth's). The covering guard is not asked: a point still unused here is
 //! never meshed, and the pair covers the same quad.
-//! Only triangles under `SLIVER_DEG` are looked at (the first sweep finds them in parallel, the
-//! next ones look around the quads the last one flipped), and a flip must raise the pair's
-//! smallest angle by `MIN_GAIN_DEG`: each flip raises the sorted list of the mesh's angles, so
-//! the sweeps end; there are at most `MAX_SWEEPS`. The vertices, the orientation, the boundary
-//! loops and the number of triangles stay as they were.
+//! Only triangles with an angle under `POOR_DEG` are looked at (the first sweep finds them in
+//! parallel, the next ones look around the quads the last one flipped), and a flip must raise
+//! the pair's smallest angle by `MIN_GAIN_DEG`: each flip raises the sorted list of the mesh's
+//! angles, so the sweeps end; there are at most `MAX_SWEEPS`. The vertices, the orientation, the
+//! boundary loops and the number of triangles stay as they were.
 //!
 //! Measured on `igea_1M_sampled` (a random sampling): triangles with an angle under 10°,
-//! 7.7% → 6.1% (CGAL's advancing front, which picks Delaunay facets: 6.0%), 0.85 s on 2 cores.
+//! 7.7% → 6.04% (CGAL's advancing front, which picks Delaunay facets: 5.99%), ~2.6 s on 2 cores.
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
@@ -42,9 +42,18 @@ use rayon::prelude::*;
 /// between the quad's two diagonals. A sliver's height bounds it, so most sliver flips pass.
 /// The pair's fold is no measure of it (the rule until 2026-12-20 was a fold under 20°, before
 /// and after): a sliver is so thin that its apex lifted by a fortieth of the edge folds it ~37°.
-const FLIP_MAX_MOVE: f32 = 0.1;
-/// Pairs whose smallest angle is at least this (degrees) are left as they are.
-const SLIVER_DEG: f32 = 10.0;
+/// A third of the edge: on a scan whose noise is a third of the spacing, a poor pair's apexes
+/// lie that far off each other's plane, and at a tenth (the bound until 2026-12-25) their flips
+/// were refused (raw bunny scans: 2.22% of triangles under 10° → 2.11%; a plane with normal
+/// noise of 0.3 spacings 3.64% → 3.51%); a pair across a 90° crease, each apex half the edge
+/// away from it, has diagonals 0.35 × the edge apart and keeps its corner.
+const FLIP_MAX_MOVE: f32 = 0.3;
+/// Pairs whose smallest angle is at least this (degrees) are left as they are. Twice the
+/// figures' sliver threshold: flipping a pair of 12° and 15° triangles makes room for the flip
+/// of a sliver beside it in the next sweep, which at 10° stayed (igea 1M: 6.09% under 10° →
+/// 6.04%, 64k flips → 136k, 1.6 → 2.6 s on 2 cores; the ball of the paper comes out as its truth,
+/// Hausdorff 0.34% → 0; at 30°, 6.03% for 0.5 s more).
+const POOR_DEG: f32 = 20.0;
 /// Smallest gain of the pair's smallest angle that makes a flip (degrees).
 const MIN_GAIN_DEG: f32 = 0.5;
 /// Sweeps over the triangles at most; a sweep that flips nothing ends them.
@@ -52,7 +61,7 @@ const MAX_SWEEPS: usize = 4;
 /// How far the new edge may reach, in k-nearest radii (as the hole fillers' edges).
 const FLIP_EDGE_REACH: f32 = 1.25;
 
-/// Triangles per chunk of the parallel scan for slivers, between two progress ticks.
+/// Triangles per chunk of the parallel scan for poor triangles, between two progress ticks.
 const SCAN_CHUNK: usize = 1 << 18;
 
 /// Flips edges toward better angles (see the module); returns how many were flipped.
@@ -61,9 +70,9 @@ pub(crate) fn improve_angles(
     workers: &Workers,
     rep: &mut Reporter,
 ) -> Result<usize, Error> {
-    let sliver = SLIVER_DEG.to_radians();
-    // The first sweep looks at every sliver of the mesh, found in parallel; each later one at
-    // the slivers around the quads the sweep before flipped (nothing else changed).
+    let poor = POOR_DEG.to_radians();
+    // The first sweep looks at every poor triangle of the mesh, found in parallel; each later
+    // one at the poor triangles around the quads the sweep before flipped (nothing else changed).
     let mut todo: Vec<u32> = Vec::new();
     let total = b.mesh.tris.len();
     for start in (0..total).step_by(SCAN_CHUNK) {
@@ -72,7 +81,7 @@ pub(crate) fn improve_angles(
         let found: Vec<u32> = workers.run(|| {
             (start..end)
                 .into_par_iter()
-                .filter(|&t| is_sliver(tris[t], pos, sliver))
+                .filter(|&t| has_poor_angle(tris[t], pos, poor))
                 .map(|t| t as u32)
                 .collect()
         });
@@ -88,7 +97,7 @@ pub(crate) fn improve_angles(
             }
             let tri = b.mesh.tris[t as usize];
             // A flip earlier in the sweep may have taken it.
-            if !is_sliver(tri, b.pos, sliver) {
+            if !has_poor_angle(tri, b.pos, poor) {
                 continue;
             }
             // Longest edge first: a needle's only useful flip is across it.
@@ -117,7 +126,7 @@ pub(crate) fn improve_angles(
         todo = touched
             .iter()
             .flat_map(|&v| b.mesh.triangles_at(v))
-            .filter(|&t| is_sliver(b.mesh.tris[t as usize], b.pos, sliver))
+            .filter(|&t| has_poor_angle(b.mesh.tris[t as usize], b.pos, poor))
             .collect();
         todo.sort_unstable();
         todo.dedup();
@@ -148,13 +157,13 @@ fn sharpest_fold_cos(m: &crate::mesh::Mesh, tris: [u32; 2], rim: [[u32; 2]; 4]) 
     sharpest
 }
 
-/// Whether a live triangle has an angle under `sliver` (radians).
-fn is_sliver(tri: [u32; 3], pos: &[Vec3], sliver: f32) -> bool {
+/// Whether a live triangle has an angle under `poor` (radians).
+fn has_poor_angle(tri: [u32; 3], pos: &[Vec3], poor: f32) -> bool {
     if tri[0] == NONE {
         return false;
     }
     let p = tri.map(|v| pos[v as usize]);
-    min_max_angle(p[0], p[1], p[2]).0 < sliver
+    min_max_angle(p[0], p[1], p[2]).0 < poor
 }
 
 /// Flips the edge a → b of triangle `t` if the module's conditions hold; returns the quad's
@@ -312,11 +321,54 @@ mod tests {
     }
 
     #[test]
+    fn a_pair_of_poor_triangles_above_the_sliver_threshold_flips() {
+        // Angles of 14° at a and b: no sliver, but the other diagonal gives both triangles 38°.
+        let pos = [
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.25, 0.0),
+            Vec3::new(0.0, -0.25, 0.0),
+        ];
+        let (flipped, tris) = flip_mesh(&pos, &[[0, 1, 2], [1, 0, 3]]);
+        assert_eq!(flipped, 1);
+        assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
+    }
+
+    #[test]
+    fn a_poor_pair_whose_diagonals_are_an_eighth_of_the_edge_apart_flips() {
+        // Angles of 19.5° at a and b, c and d 0.25 up as noise of a third of the spacing puts
+        // them: the diagonals are an eighth of a–b apart (a tenth, the bound until 2026-12-25,
+        // refused it), and the flip gives 27°.
+        let pos = [
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.25, 0.25),
+            Vec3::new(0.0, -0.25, 0.25),
+        ];
+        let (flipped, tris) = flip_mesh(&pos, &[[0, 1, 2], [1, 0, 3]]);
+        assert_eq!(flipped, 1);
+        assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
+    }
+
+    #[test]
+    fn a_pair_across_a_right_angle_crease_keeps_its_corner() {
+        // a–b on the crease of two faces at 90° (z = 0 and y = 0), c and d half the edge away:
+        // the flip would cut the corner by 0.35 × the edge.
+        let pos = [
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(0.0, 0.0, -1.0),
+        ];
+        assert!(!moves_little(pos[0], pos[1], pos[2], pos[3]));
+    }
+
+    #[test]
     fn the_surface_moves_by_the_distance_between_the_diagonals() {
         let (a, b) = (Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0));
         let at = |z: f32| (Vec3::new(0.0, 0.5, z), Vec3::new(0.0, -0.5, z));
-        // |ab| = 2: up to 0.2 apart.
-        for (lift, small) in [(0.0, true), (0.19, true), (-0.19, true), (0.21, false)] {
+        // |ab| = 2: up to 0.6 apart.
+        for (lift, small) in [(0.0, true), (0.59, true), (-0.59, true), (0.61, false)] {
             let (c, d) = at(lift);
             assert_eq!(moves_little(a, b, c, d), small, "lift {lift}");
         }

@@ -1,7 +1,8 @@
 //! Issue 7's classes on generated clouds: a uniformly *random* sampling (the hardest for an
 //! advancing front: near-coincident points, obtuse Delaunay triangles) comes out nearly closed
-//! with few slivers, a real opening in a plate stays open while the plate is meshed, a knotted
-//! tube comes out closed, and a misregistered multi-scan sphere uses nearly all its points.
+//! with few slivers; a noisy random plane has about as few as its Delaunay triangulation;
+//! a real opening in a plate stays open while the plate is meshed, a knotted tube comes out
+//! closed, and a misregistered multi-scan sphere uses nearly all its points.
 
 mod common;
 use common::*;
@@ -39,6 +40,35 @@ fn a_random_sampling_is_nearly_closed_with_few_slivers() {
         report.boundary_loops * 2000 <= points.len(),
         "too many holes: {report:?}"
     );
+}
+
+/// `n` points uniformly at random on the unit square, raised off it by Gaussian noise of
+/// `noise` × their mean spacing (that of a random sampling, half the cell of one point).
+fn noisy_random_plane(n: usize, noise: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let spacing = 0.5 / (n as f32).sqrt();
+    (0..n)
+        .map(|_| {
+            let (x, y) = (rng.next_f32(), rng.next_f32());
+            [x, y, noise * spacing * rng.gaussian()]
+        })
+        .collect()
+}
+
+#[test]
+fn a_noisy_random_plane_has_few_slivers() {
+    // Noise of a third of the spacing, as a scanner's: the Delaunay triangulation of such points
+    // (in the plane, measured in space) has ~3.3% of its triangles under 10° away from the rim,
+    // CGAL's advancing front 3.3%. lot: 3.29% and 3.16%; with the flips' bounds until
+    // 2026-12-25 (triangles under 10° only, the surface moved by a tenth of an edge at most)
+    // 3.51% and 3.39%.
+    for seed in [1, 2] {
+        let points = noisy_random_plane(30_000, 0.3, &mut Rng(seed));
+        let mesh = triangulate(&points, &Params::default()).expect("triangulates");
+        assert_clean(&points, &mesh);
+        assert!(used_share(&mesh) >= 0.995, "used {}", used_share(&mesh));
+        let slivers = share_under_10_degrees(&points, &mesh);
+        assert!(slivers < 0.0335, "seed {seed}: slivers {slivers}");
+    }
 }
 
 #[test]

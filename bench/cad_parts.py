@@ -2,10 +2,12 @@
 """CAD-like parts sampled uniformly at random by area from their tessellation, for the README's
 figures on round parts and sharp edges:
 
-    cad_parts.py OUT_DIR [--points N] [--seeds 1,2,3]
+    cad_parts.py OUT_DIR [--points N] [--seeds 1,2,3] [--noise S]
 
 Writes OUT_DIR/PART_SEED.ply (ASCII PLY, x y z) for each part and seed (default 30,000 points,
-seeds 1-3) and prints each part's genus. Polycubes (unions of unit cubes, every edge 90°):
+seeds 1-3) and prints each part's genus. `--noise S` moves every point by Gaussian noise in
+3D of S times the part's mean spacing (that of a uniform random sampling of its area,
+0.5·√(area/N)), as a scanner's would; the points before the noise are those without it. Polycubes (unions of unit cubes, every edge 90°):
 `cube` 4×4×4, `lbracket` an L of 6×2×6, `frame` a 6×6×2 slab with a 2×2 hole through it,
 `steps` a staircase 6×3×4. Parts of revolution (256 facets round the axis, caps as fans):
 `pipe` (radii 0.6 and 1, height 1.5), `cylinder` (radius 1, height 1.5), `flange` (a tube of
@@ -33,6 +35,12 @@ def sample(tris, n, rng):
     u[flip], v[flip] = 1 - u[flip], 1 - v[flip]
     t = tris[pick]
     return t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])
+
+
+def mean_spacing(tris, n):
+    """The mean distance to the nearest neighbour of n uniform random points on the triangles."""
+    area = np.linalg.norm(np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]), axis=1).sum() / 2
+    return 0.5 * np.sqrt(area / n)
 
 
 def polycube(filled):
@@ -89,12 +97,18 @@ def main():
     ap.add_argument("out_dir")
     ap.add_argument("--points", type=int, default=30_000)
     ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--noise", type=float, default=0.0,
+                    help="Gaussian noise in 3D, in mean spacings (default 0: none)")
     args = ap.parse_args()
     os.makedirs(args.out_dir, exist_ok=True)
     for seed in (int(s) for s in args.seeds.split(",")):
         for name, (tris, genus) in parts().items():
             rng = np.random.default_rng(seed)
-            points = sample(tris, args.points, rng).astype(np.float32)
+            points = sample(tris, args.points, rng)
+            if args.noise > 0:
+                sigma = args.noise * mean_spacing(tris, args.points)
+                points = points + rng.normal(0.0, sigma, points.shape)
+            points = points.astype(np.float32)
             write_ply(os.path.join(args.out_dir, f"{name}_{seed}.ply"), points)
             if seed == int(args.seeds.split(",")[0]):
                 print(name, "genus", genus)

@@ -27,7 +27,7 @@
 //! boundary loops and the number of triangles stay as they were.
 //!
 //! Measured on `igea_1M_sampled` (a random sampling): triangles with an angle under 10°,
-//! 7.7% → 6.04% (CGAL's advancing front, which picks Delaunay facets: 5.99%), ~2.6 s on 2 cores.
+//! 7.7% → 6.01% (CGAL's advancing front, which picks Delaunay facets: 5.99%), ~2.6 s on 2 cores.
 
 use crate::Error;
 use crate::front::{Builder, PatchLimits};
@@ -54,8 +54,13 @@ const FLIP_MAX_MOVE: f32 = 0.3;
 /// 6.04%, 64k flips → 136k, 1.6 → 2.6 s on 2 cores; the ball of the paper comes out as its truth,
 /// Hausdorff 0.34% → 0; at 30°, 6.03% for 0.5 s more).
 const POOR_DEG: f32 = 20.0;
-/// Smallest gain of the pair's smallest angle that makes a flip (degrees).
-const MIN_GAIN_DEG: f32 = 0.5;
+/// Smallest gain of the pair's smallest angle that makes a flip (degrees): far above the
+/// rounding of an angle in f32 (~1e-5°), so that no flip is made, or made back, on rounding
+/// alone. At 0.5° (until 2026-12-25), 10,000 pairs on igea 1M with a sliver stayed where the
+/// other diagonal was Delaunay's and raised their smallest angle by 0.05–0.5°: at 0.05°,
+/// igea 1M 6.04% → 6.01% under 10° (CGAL 5.99%), the oni 1.09% → 1.06%, Beethoven 2.14% →
+/// 2.09%, 136k → 155k flips (the time within the machine's noise); at 0.01°, the same.
+const MIN_GAIN_DEG: f32 = 0.05;
 /// Sweeps over the triangles at most; a sweep that flips nothing ends them.
 const MAX_SWEEPS: usize = 4;
 /// How far the new edge may reach, in k-nearest radii (as the hole fillers' edges).
@@ -332,6 +337,29 @@ mod tests {
         let (flipped, tris) = flip_mesh(&pos, &[[0, 1, 2], [1, 0, 3]]);
         assert_eq!(flipped, 1);
         assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
+    }
+
+    #[test]
+    fn a_flip_that_raises_the_smallest_angle_by_a_tenth_of_a_degree_is_made_and_one_by_less_is_not()
+    {
+        // A flat, nearly cocircular quad: (a, b, c) has 16.70° at a and b; d far below, at
+        // -3.30 the other diagonal gives 16.86° (+0.16°, refused by the 0.5° gain until
+        // 2026-12-25), at -3.33 16.72° (+0.016°, under the gain).
+        let quad = |below: f32| {
+            [
+                Vec3::new(-1.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(0.0, 0.3, 0.0),
+                Vec3::new(0.0, -below, 0.0),
+            ]
+        };
+        let pair = [[0, 1, 2], [1, 0, 3]];
+        let (flipped, tris) = flip_mesh(&quad(3.30), &pair);
+        assert_eq!(flipped, 1);
+        assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
+        let (none, kept) = flip_mesh(&quad(3.33), &pair);
+        assert_eq!(none, 0);
+        assert_eq!(kept, vec![[0, 1, 2], [0, 3, 1]]);
     }
 
     #[test]

@@ -790,6 +790,39 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
+    /// Makes the mesh again from `tris` alone (the same points' triangles, some of them turned)
+    /// and queues the front edges that may grow now: those of the vertices `changed` marks
+    /// and of their neighbours. The others were dead, and nothing changed around them.
+    pub(crate) fn restart_from(
+        &mut self,
+        tris: &[[u32; 3]],
+        changed: &[bool],
+        rep: &mut dyn Ticker,
+        fraction: f32,
+    ) -> Result<(), Error> {
+        let n = self.pos.len();
+        self.mesh = Mesh::new(n);
+        self.components = UnionFind::new(n);
+        self.long.forget_triangles();
+        self.last_blocker = NONE;
+        self.tstamp.clear();
+        self.dead.clear();
+        self.queue.clear();
+        self.queued.fill(false);
+        let mut tick = || rep.tick(Stage::Growth, fraction);
+        self.mesh.insert_grown(tris, self.pos, &mut tick)?;
+        self.join_components(tris);
+        tick()?;
+        for v in 0..n as u32 {
+            let near_a_change =
+                || changed[v as usize] || self.nbrs.of(v).iter().any(|&w| changed[w as usize]);
+            if self.mesh.on_front(v) && near_a_change() {
+                self.enqueue(v);
+            }
+        }
+        Ok(())
+    }
+
     fn join_components(&mut self, tris: &[[u32; 3]]) {
         for t in tris {
             self.components.union(t[0], t[1]);

@@ -131,6 +131,13 @@ impl LongTriangles {
         }
     }
 
+    /// Forgets every triangle indexed, keeping the points' radii: for a mesh made again from
+    /// scratch, whose triangle slots start again at 0.
+    pub(crate) fn forget_triangles(&mut self) {
+        self.levels.clear();
+        self.indexed = 0;
+    }
+
     /// Takes in the triangles the mesh gained since the last call.
     pub(crate) fn catch_up(&mut self, mesh: &Mesh, pos: &[Vec3]) {
         if self.reach.is_empty() {

@@ -249,7 +249,7 @@ const MAX_VOTE_ELEVATION: f32 = 0.5;
 /// would decide), and where the two sides' fronts meet at the part's rim, opposite guesses
 /// leave a crack all along it (60 × 40 plates three spacings thick: one face turned inward,
 /// cracks of up to ~580 edges). The layer split's pairs vote too: the two sides of a part face
-/// away from each other.
+/// away from each other. Returns, per point, whether it is a vertex of a patch that was turned.
 pub(crate) fn orient_consistently(
     tris: &mut [[u32; 3]],
     front: &[u32],
@@ -257,7 +257,7 @@ pub(crate) fn orient_consistently(
     nbrs: &Neighbours,
     separated: &crate::layers::Separated,
     tick: &mut dyn FnMut() -> Result<(), Error>,
-) -> Result<(), Error> {
+) -> Result<Vec<bool>, Error> {
     let n = pos.len();
     // The patches: plain sets, whose roots are their smallest members as the groups' are.
     let mut sets = crate::unionfind::UnionFind::new(n);
@@ -359,7 +359,10 @@ pub(crate) fn orient_consistently(
             t.swap(1, 2);
         }
     }
-    tick()
+    tick()?;
+    Ok((0..n)
+        .map(|v| meshed[v] && turned[patch[v] as usize])
+        .collect())
 }
 
 /// Union-find whose members carry a parity relative to their root ("flipped or not").

@@ -486,3 +486,53 @@ fn randomly_sampled_blunt_and_right_angle_creases_mesh_as_one_sheet() {
         "{extra_loops_at_right_angles} holes along ten 90° creases"
     );
 }
+
+/// A gently rolling unit square sampled at random with a density that falls 1:`ratio` from
+/// x = 1 to x = 0 (exponentially), `n` points.
+fn thinning_terrain(n: usize, ratio: f32, rng: &mut Rng) -> Vec<[f32; 3]> {
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let (x, y) = (rng.next_f32(), rng.next_f32());
+        if rng.next_f32() < ratio.powf(x - 1.0) {
+            let z = 0.05 * (6.0 * x).sin() * (5.0 * y).cos();
+            out.push([x, y, z]);
+        }
+    }
+    out
+}
+
+#[test]
+fn a_sheet_whose_density_falls_300_fold_comes_out_in_one_piece_facing_one_way() {
+    // Where the density falls too fast for the fronts to follow, the sparse side is seeded on
+    // its own, and its seed's orientation is a guess: turned against the dense side, the two
+    // fronts could never meet (seed 1 came out in two pieces, two loops side by side along the
+    // seam, before the patches were turned to agree).
+    for seed in 1..=3 {
+        let points = thinning_terrain(80_000, 300.0, &mut Rng(seed));
+        let mesh = lot::triangulate(&points, &Params::default()).unwrap();
+        assert_clean(&points, &mesh);
+        let s = &mesh.summary;
+        assert_eq!(s.components, 1, "seed {seed}: {s:?}");
+        assert!(s.boundary_loops <= 2, "seed {seed}: {s:?}");
+        assert!(
+            used_share(&mesh) >= 0.995,
+            "seed {seed}: used {}",
+            used_share(&mesh)
+        );
+        let up = mesh
+            .triangles
+            .iter()
+            .filter(|t| {
+                let p = t.map(|i| Vec3::from(points[i as usize]));
+                (p[1] - p[0]).cross(p[2] - p[0]).z > 0.0
+            })
+            .count();
+        let facing = up.max(mesh.triangles.len() - up);
+        assert_eq!(
+            facing,
+            mesh.triangles.len(),
+            "seed {seed}: {up} of {} face up",
+            mesh.triangles.len()
+        );
+    }
+}

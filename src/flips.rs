@@ -244,16 +244,22 @@ mod tests {
     use crate::front::{TinyCloud, canonical_triangles};
     use std::ops::ControlFlow;
 
-    /// Two triangles sharing the long diagonal a–b of a flat rhombus whose short diagonal c–d
-    /// is lifted by `lift`: flipped or not, and the triangles after.
+    /// Two triangles sharing the long diagonal a–b of a sliver rhombus (angles of 8.5° at a
+    /// and b) whose short diagonal c–d is lifted by `lift`: flipped or not, and the triangles
+    /// after.
     fn flip_rhombus(lift: f32) -> (usize, Vec<[u32; 3]>) {
+        flip_wide_rhombus(0.15, lift)
+    }
+
+    /// (a, b, c) and (b, a, d) over a–b = (-1, 0, 0)–(1, 0, 0), with c and d at ±`half` across
+    /// it and `lift` up: flipped or not, and the triangles after.
+    fn flip_wide_rhombus(half: f32, lift: f32) -> (usize, Vec<[u32; 3]>) {
         let pos = [
             Vec3::new(-1.0, 0.0, 0.0),
             Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(0.0, 0.15, lift),
-            Vec3::new(0.0, -0.15, lift),
+            Vec3::new(0.0, half, lift),
+            Vec3::new(0.0, -half, lift),
         ];
-        // (a, b, c) and (b, a, d): angles of 8.5° at a and b.
         flip_mesh(&pos, &[[0, 1, 2], [1, 0, 3]])
     }
 
@@ -328,13 +334,7 @@ mod tests {
     #[test]
     fn a_pair_of_poor_triangles_above_the_sliver_threshold_flips() {
         // Angles of 14° at a and b: no sliver, but the other diagonal gives both triangles 38°.
-        let pos = [
-            Vec3::new(-1.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(0.0, 0.25, 0.0),
-            Vec3::new(0.0, -0.25, 0.0),
-        ];
-        let (flipped, tris) = flip_mesh(&pos, &[[0, 1, 2], [1, 0, 3]]);
+        let (flipped, tris) = flip_wide_rhombus(0.25, 0.0);
         assert_eq!(flipped, 1);
         assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
     }
@@ -367,13 +367,7 @@ mod tests {
         // Angles of 19.5° at a and b, c and d 0.25 up as noise of a third of the spacing puts
         // them: the diagonals are an eighth of a–b apart (a tenth, the bound until 2026-12-25,
         // refused it), and the flip gives 27°.
-        let pos = [
-            Vec3::new(-1.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(0.0, 0.25, 0.25),
-            Vec3::new(0.0, -0.25, 0.25),
-        ];
-        let (flipped, tris) = flip_mesh(&pos, &[[0, 1, 2], [1, 0, 3]]);
+        let (flipped, tris) = flip_wide_rhombus(0.25, 0.25);
         assert_eq!(flipped, 1);
         assert_eq!(tris, vec![[0, 3, 2], [1, 2, 3]]);
     }

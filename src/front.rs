@@ -778,16 +778,7 @@ impl<'a> Builder<'a> {
         rep: &mut dyn Ticker,
         fraction: f32,
     ) -> Result<(), Error> {
-        let mut tick = || rep.tick(Stage::Growth, fraction);
-        self.mesh.insert_grown(tris, self.pos, &mut tick)?;
-        self.join_components(tris);
-        tick()?;
-        for v in 0..self.pos.len() as u32 {
-            if self.mesh.on_front(v) {
-                self.enqueue(v);
-            }
-        }
-        Ok(())
+        self.take_in(tris, rep, fraction, |_| true)
     }
 
     /// Makes the mesh again from `tris` alone (the same points' triangles, some of them turned)
@@ -809,14 +800,26 @@ impl<'a> Builder<'a> {
         self.dead.clear();
         self.queue.clear();
         self.queued.fill(false);
+        let nbrs = self.nbrs;
+        self.take_in(tris, rep, fraction, |v| {
+            changed[v as usize] || nbrs.of(v).iter().any(|&w| changed[w as usize])
+        })
+    }
+
+    /// Adds `tris` to the mesh and queues the front vertices `queue_it` picks.
+    fn take_in(
+        &mut self,
+        tris: &[[u32; 3]],
+        rep: &mut dyn Ticker,
+        fraction: f32,
+        queue_it: impl Fn(u32) -> bool,
+    ) -> Result<(), Error> {
         let mut tick = || rep.tick(Stage::Growth, fraction);
         self.mesh.insert_grown(tris, self.pos, &mut tick)?;
         self.join_components(tris);
         tick()?;
-        for v in 0..n as u32 {
-            let near_a_change =
-                || changed[v as usize] || self.nbrs.of(v).iter().any(|&w| changed[w as usize]);
-            if self.mesh.on_front(v) && near_a_change() {
+        for v in 0..self.pos.len() as u32 {
+            if self.mesh.on_front(v) && queue_it(v) {
                 self.enqueue(v);
             }
         }

@@ -80,8 +80,8 @@ impl Clock {
 /// falls 1:300 across it: a patch of 1045 triangles turned against the other 109,332). The
 /// tiles' votes (`tiles::orient_consistently`) settle it: each patch is turned to agree with
 /// the largest of its group, the mesh is made again from the triangles, and the front edges
-/// at and beside the turned patches grown again (all of them: on the raw bunny scans +1.7 s
-/// of growth, for 6 loops more than these). A simulated terrestrial scan comes out in one
+/// at and beside the turned patches grown again (growing every front edge again cost the raw
+/// bunny scans 1.7 s more growth, for 6 loops more). A simulated terrestrial scan comes out in one
 /// piece instead of two; the raw bunny scans 23 → 18 components, 1213 → 1209 loops. Where
 /// nothing is turned (most clouds) the cost is one vote over the front.
 fn turn_opposed_patches(
